@@ -1,0 +1,79 @@
+// dem-run: the worker executable. One scene in, one run directory out.
+//   dem-run SCENE.json --out DIR [--threads N] [--quiet]
+// Exit codes: 0 done, 2 invalid input, 3 numerical failure, 1 anything else.
+#include <omp.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "gransweep/errors.hpp"
+#include "gransweep/free_run.hpp"
+#include "gransweep/scene.hpp"
+#include "gransweep/summary.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0, kExitOther = 1, kExitInvalid = 2, kExitNumerical = 3;
+
+// Progress on stderr: an updating line on a terminal, one line per 5 % otherwise.
+gransweep::ProgressFn make_progress(bool quiet, const std::string& phase) {
+  if (quiet) return {};
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  auto last_reported = std::make_shared<int>(-1);
+  const auto start = std::chrono::steady_clock::now();
+  return [tty, phase, last_reported, start](double fraction, double steps_per_second) {
+    const int percent = static_cast<int>(fraction * 100.0);
+    if (!tty && percent / 5 == *last_reported / 5 && fraction < 1.0) return;
+    *last_reported = percent;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+    std::fprintf(stderr, "%s[%s] %3d%%  %.3g steps/s  ETA %.0f s%s", tty ? "\r" : "", phase.c_str(),
+                 percent, steps_per_second, eta, tty ? (fraction >= 1.0 ? "\n" : "") : "\n");
+    std::fflush(stderr);
+  };
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dem-run: run one DEM scene into a run directory"};
+  std::string scene_path, out_dir;
+  int threads = 0;
+  bool quiet = false;
+  app.add_option("scene", scene_path, "scene JSON file (schemas/scene.schema.json)")->required();
+  app.add_option("--out", out_dir, "run directory to write summary.json into")->required();
+  app.add_option("--threads", threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  app.add_flag("--quiet", quiet, "no progress output");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitInvalid;
+  }
+  if (threads > 0) omp_set_num_threads(threads);
+
+  try {
+    const gransweep::Scene scene = gransweep::load_scene_file(scene_path);
+    std::filesystem::create_directories(out_dir);
+    nlohmann::json summary = gransweep::run_free_scene(scene, make_progress(quiet, scene.kind));
+    gransweep::write_file_atomically(out_dir + "/summary.json", summary.dump(2) + "\n");
+    return kExitOk;
+  } catch (const gransweep::InvalidInput& e) {
+    for (const auto& line : e.errors()) std::cerr << "error: " << line << "\n";
+    return kExitInvalid;
+  } catch (const gransweep::NumericalFailure& e) {
+    std::cerr << "numerical failure: " << e.what() << "\n";
+    return kExitNumerical;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitOther;
+  }
+}

@@ -1,0 +1,41 @@
+// The simulation box. Each axis is periodic or open, as the scene says.
+//
+// Periodic axis: positions are wrapped into [0, L) and pair vectors use the minimum
+// image, so the axis length must exceed twice the largest neighbour cutoff.
+// Open axis: nothing is wrapped and there are no walls; particles may leave [0, L)
+// freely, and the neighbour grid spans wherever the particles are. L is then only the
+// nominal extent used to report the box volume.
+#pragma once
+
+#include <array>
+#include <cmath>
+
+#include "gransweep/vec.hpp"
+
+namespace gransweep {
+
+struct Box {
+  Vec3 size{1, 1, 1};
+  std::array<bool, 3> periodic{true, true, true};
+
+  // Shortest vector equivalent to d under the periodic axes.
+  Vec3 min_image(Vec3 d) const {
+    for (int k = 0; k < 3; ++k) {
+      if (periodic[k]) d[k] -= size[k] * std::nearbyint(d[k] / size[k]);
+    }
+    return d;
+  }
+
+  // Maps x into [0, L) along the periodic axes.
+  void wrap(Vec3& x) const {
+    for (int k = 0; k < 3; ++k) {
+      if (!periodic[k]) continue;
+      x[k] -= size[k] * std::floor(x[k] / size[k]);
+      if (x[k] >= size[k]) x[k] -= size[k];  // floor can leave x == L by round-off
+    }
+  }
+
+  double volume() const { return size[0] * size[1] * size[2]; }
+};
+
+}  // namespace gransweep

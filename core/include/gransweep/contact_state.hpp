@@ -1,0 +1,52 @@
+// History of one contact (the part of the pair that must survive neighbour rebuilds).
+#pragma once
+
+#include "gransweep/vec.hpp"
+
+namespace gransweep {
+
+struct ContactState {
+  Vec3 ft = Vec3::Zero();   // tangential spring force on A (N)
+  Vec3 mr = Vec3::Zero();   // rolling spring moment on A (N m)
+  Vec3 fdt = Vec3::Zero();  // tangential damping force on A at the previous step (N)
+  double mtw = 0;           // twisting spring moment on A about n (N m)
+  double delta_max = 0;     // largest overlap of this contact (m)
+  double delta_prev = 0;    // overlap at the previous step (m)
+  double fn_prev = 0;       // spring normal force at the previous step (N)
+  double fdn_prev = 0;      // normal damping force at the previous step (N)
+  bool touching = false;
+};
+
+// Per-mode energy numbers, used for work, stored and dissipated energies.
+struct ModeEnergies {
+  double normal = 0, tangential = 0, rolling = 0, twisting = 0;
+
+  double total() const { return normal + tangential + rolling + twisting; }
+  ModeEnergies& operator+=(const ModeEnergies& o) {
+    normal += o.normal;
+    tangential += o.tangential;
+    rolling += o.rolling;
+    twisting += o.twisting;
+    return *this;
+  }
+  ModeEnergies operator-(const ModeEnergies& o) const {
+    return {normal - o.normal, tangential - o.tangential, rolling - o.rolling,
+            twisting - o.twisting};
+  }
+};
+
+// What one contact evaluation hands back: loads on both particles and the energy
+// increments of this step, from the same lines that computed the forces.
+struct ContactResult {
+  Vec3 force_a = Vec3::Zero();   // force on A; B receives -force_a
+  Vec3 torque_a = Vec3::Zero();  // torque on A about its centre
+  Vec3 torque_b = Vec3::Zero();  // torque on B about its centre
+  ModeEnergies work;             // work done on the contact's springs this step
+  ModeEnergies stored;           // spring energy after this step
+  double damped_normal = 0;      // energy taken by the viscous dampers this step
+  double damped_tangential = 0;
+  double overlap = 0;  // delta (m), for the overlap bound
+  bool sliding = false;
+};
+
+}  // namespace gransweep

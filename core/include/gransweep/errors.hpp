@@ -1,0 +1,33 @@
+// Exceptions that map onto dem-run's exit codes: InvalidInput -> 2, NumericalFailure -> 3.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gransweep {
+
+// Bad input: every entry is one line "<json pointer>: <what was expected>".
+class InvalidInput : public std::runtime_error {
+ public:
+  explicit InvalidInput(std::vector<std::string> errors)
+      : std::runtime_error(join(errors)), errors_(std::move(errors)) {}
+  const std::vector<std::string>& errors() const { return errors_; }
+
+ private:
+  static std::string join(const std::vector<std::string>& lines) {
+    std::string out;
+    for (const auto& line : lines) out += (out.empty() ? "" : "\n") + line;
+    return out;
+  }
+  std::vector<std::string> errors_;
+};
+
+// The run went unstable (non-finite state, overlap beyond the bound). The message names
+// the step, the particle(s) and the cause.
+class NumericalFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace gransweep

@@ -1,0 +1,57 @@
+// Verlet neighbour list with skin, built from a cell list. It owns the contacts: each
+// listed pair (i < j) carries its ContactState, which is carried over by (i, j) when the
+// list is rebuilt, so contact history survives rebuilds. The list is rebuilt once any
+// particle has moved more than skin/2 since the last build, so no pair outside the list
+// can touch before the next rebuild.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "gransweep/box.hpp"
+#include "gransweep/contact_state.hpp"
+#include "gransweep/particles.hpp"
+
+namespace gransweep {
+
+struct Contact {
+  std::int32_t i, j;  // particle indices, i < j; i is "A", j is "B"
+  ContactState state;
+};
+
+class NeighborList {
+ public:
+  explicit NeighborList(double skin_length) : skin_(skin_length) {}
+
+  bool needs_rebuild(const Box& box, const Particles& particles) const;
+
+  // Rebuilds the pair list, keeping the state of pairs that stay listed. Returns the
+  // stored energy-carrying contacts that had to be dropped (always 0 when the skin rule
+  // holds; a non-zero count is a bug the caller reports).
+  std::size_t rebuild(const Box& box, const Particles& particles);
+
+  std::vector<Contact>& contacts() { return contacts_; }
+  const std::vector<Contact>& contacts() const { return contacts_; }
+
+  // For each particle p, entries [offset[p], offset[p+1]) of `incidence` are
+  // (contact index << 1 | side), side 0 when p is the contact's i, 1 when its j, in
+  // ascending contact order: the fixed order in which forces are summed.
+  const std::vector<std::uint32_t>& incidence_offset() const { return incidence_offset_; }
+  const std::vector<std::uint32_t>& incidence() const { return incidence_; }
+
+  double skin() const { return skin_; }
+  std::size_t builds() const { return builds_; }
+
+ private:
+  void build_incidence(std::size_t n_particles);
+
+  double skin_;
+  std::vector<Contact> contacts_;
+  std::vector<Vec3> x_at_build_;
+  std::vector<std::uint32_t> incidence_offset_;
+  std::vector<std::uint32_t> incidence_;
+  std::size_t builds_ = 0;
+};
+
+}  // namespace gransweep

@@ -1,0 +1,94 @@
+#include "gransweep/free_run.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "gransweep/errors.hpp"
+#include "gransweep/summary.hpp"
+
+namespace gransweep {
+
+Particles make_particles(const Scene& scene) {
+  Particles p;
+  for (const auto& q : scene.particles) p.add(q.x, q.v, q.w, q.r, scene.density);
+  return p;
+}
+
+TimeStep resolve_time_step(const Scene& scene, const Particles& particles) {
+  const StableStep stable = estimate_stable_step(scene.contact, particles);
+  std::ostringstream why;
+  why.precision(4);
+  if (scene.time.dt) {
+    const double dt = *scene.time.dt;
+    if (dt > stable.dt) {
+      why << "/time/dt: " << dt << " s is above the largest stable step " << stable.dt
+          << " s, set by the " << stable.limiting_mode << " spring; use time.dt <= " << stable.dt
+          << " or time.dt_safety <= 1";
+      throw InvalidInput({why.str()});
+    }
+    return {dt, stable};
+  }
+  if (scene.time.dt_safety > 1.0) {
+    why << "/time/dt_safety: " << scene.time.dt_safety
+        << " would put dt above the largest stable step " << stable.dt << " s (set by the "
+        << stable.limiting_mode << " spring); allowed range (0, 1]";
+    throw InvalidInput({why.str()});
+  }
+  return {scene.time.dt_safety * stable.dt, stable};
+}
+
+System make_system(const Scene& scene, double dt) {
+  Particles particles = make_particles(scene);
+  const double r_min = *std::min_element(particles.r.begin(), particles.r.end());
+  SystemConfig config{dt, scene.numerics.skin * r_min, scene.numerics.max_overlap};
+  return System(scene.box, std::move(particles), scene.contact, config);
+}
+
+nlohmann::json run_free_scene(const Scene& scene, const ProgressFn& progress) {
+  const Particles probe = make_particles(scene);
+  const TimeStep ts = resolve_time_step(scene, probe);
+  // The last step may end a fraction of dt past the duration; never short of it.
+  const auto steps = static_cast<std::uint64_t>(std::ceil(scene.time.duration / ts.dt - 1e-9));
+
+  System system = make_system(scene, ts.dt);
+  const auto start = std::chrono::steady_clock::now();
+  auto seconds_since_start = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  const std::uint64_t report_every = std::max<std::uint64_t>(1, steps / 50);
+  for (std::uint64_t s = 1; s <= steps; ++s) {
+    system.step();
+    if (progress && (s % report_every == 0 || s == steps)) {
+      progress(static_cast<double>(s) / static_cast<double>(steps),
+               static_cast<double>(s) / std::max(1e-9, seconds_since_start()));
+    }
+  }
+  const double wall = seconds_since_start();
+
+  nlohmann::json summary;
+  summary["kind"] = "free";
+  summary["particles"] = system.particles().size();
+  summary["steps"] = steps;
+  summary["time"] = system.time();
+  summary["dt"] = ts.dt;
+  summary["time_step"] = time_step_json(ts.dt, ts.stable);
+  summary["energy"] = energy_json(system.ledger());
+  summary["energy_balance_error"] = system.ledger().balance_error();
+  summary["contacts"] = system.touching_count();
+  summary["neighbor_builds"] = system.neighbors().builds();
+  summary["threads"] = omp_get_max_threads();
+  summary["wall_seconds"] = wall;
+  summary["particle_steps_per_second"] =
+      wall > 0 ? static_cast<double>(steps) * static_cast<double>(system.particles().size()) / wall
+               : 0.0;
+  summary["provenance"] = provenance_json();
+  if (scene.output.final_state)
+    summary["final_particles"] = particle_state_json(system.particles());
+  return summary;
+}
+
+}  // namespace gransweep

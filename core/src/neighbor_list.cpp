@@ -1,0 +1,185 @@
+#include "gransweep/neighbor_list.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "gransweep/parallel.hpp"
+
+namespace gransweep {
+namespace {
+
+// A uniform grid over the box (periodic axes) or over the particles' extent (open axes).
+struct CellGrid {
+  std::array<int, 3> count{1, 1, 1};
+  Vec3 origin = Vec3::Zero();
+  Vec3 width = Vec3::Ones();
+
+  int axis_index(int k, double coord) const {
+    const int c = static_cast<int>(std::floor((coord - origin[k]) / width[k]));
+    return std::clamp(c, 0, count[k] - 1);
+  }
+  int linear(int a, int b, int c) const { return (c * count[1] + b) * count[0] + a; }
+  std::size_t cells() const { return static_cast<std::size_t>(count[0]) * count[1] * count[2]; }
+};
+
+CellGrid make_grid(const Box& box, const Particles& p, double cell_size) {
+  Vec3 lo, hi;
+  for (int k = 0; k < 3; ++k) {
+    if (box.periodic[k]) {
+      lo[k] = 0;
+      hi[k] = box.size[k];
+    } else {
+      lo[k] = std::numeric_limits<double>::infinity();
+      hi[k] = -lo[k];
+      for (const auto& x : p.x) {
+        lo[k] = std::min(lo[k], x[k]);
+        hi[k] = std::max(hi[k], x[k]);
+      }
+    }
+  }
+  // Cap the cell count near the particle count so a few far-flung particles on an
+  // open axis cannot blow up memory.
+  const double max_cells = std::max<double>(64.0, 2.0 * static_cast<double>(p.size()));
+  CellGrid g;
+  for (;;) {
+    double total = 1;
+    for (int k = 0; k < 3; ++k) {
+      const double span = hi[k] - lo[k];
+      g.count[k] = std::max(1, static_cast<int>(std::min(span / cell_size, 1.0e6)));
+      g.origin[k] = lo[k];
+      g.width[k] = span > 0 ? span / g.count[k] : cell_size;
+      total *= g.count[k];
+    }
+    if (total <= max_cells) return g;
+    cell_size *= 1.25;
+  }
+}
+
+// The distinct cells along one axis that can hold neighbours of a particle in cell c.
+int neighbour_cells(const CellGrid& g, const Box& box, int k, int c, std::array<int, 3>& out) {
+  const int n = g.count[k];
+  if (box.periodic[k]) {
+    if (n == 1) return out[0] = 0, 1;
+    if (n == 2) return out[0] = 0, out[1] = 1, 2;
+    out[0] = (c + n - 1) % n;
+    out[1] = c;
+    out[2] = (c + 1) % n;
+    return 3;
+  }
+  int m = 0;
+  for (int d = -1; d <= 1; ++d) {
+    if (c + d >= 0 && c + d < n) out[m++] = c + d;
+  }
+  return m;
+}
+
+}  // namespace
+
+bool NeighborList::needs_rebuild(const Box& box, const Particles& particles) const {
+  if (x_at_build_.size() != particles.size()) return true;
+  const double limit2 = 0.25 * skin_ * skin_;
+  bool moved = false;
+  const auto n = static_cast<std::int64_t>(particles.size());
+#pragma omp parallel for schedule(static) reduction(|| : moved) if (n > kParallelMin)
+  for (std::int64_t p = 0; p < n; ++p) {
+    if (box.min_image(particles.x[p] - x_at_build_[p]).squaredNorm() > limit2) moved = true;
+  }
+  return moved;
+}
+
+std::size_t NeighborList::rebuild(const Box& box, const Particles& particles) {
+  const std::size_t n = particles.size();
+  const double r_max = *std::max_element(particles.r.begin(), particles.r.end());
+  const CellGrid grid = make_grid(box, particles, 2.0 * r_max + skin_);
+
+  // Counting sort of particles into cells; within a cell, ascending particle index.
+  std::vector<int> cell_of(n);
+  std::vector<std::uint32_t> cell_start(grid.cells() + 1, 0);
+  for (std::size_t p = 0; p < n; ++p) {
+    const Vec3& x = particles.x[p];
+    cell_of[p] =
+        grid.linear(grid.axis_index(0, x[0]), grid.axis_index(1, x[1]), grid.axis_index(2, x[2]));
+    ++cell_start[cell_of[p] + 1];
+  }
+  for (std::size_t c = 0; c < grid.cells(); ++c) cell_start[c + 1] += cell_start[c];
+  std::vector<std::uint32_t> cell_items(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t p = 0; p < n; ++p)
+      cell_items[fill[cell_of[p]]++] = static_cast<std::uint32_t>(p);
+  }
+
+  // Neighbours j > i of each particle, sorted, found independently per particle.
+  std::vector<std::vector<std::int32_t>> partners(n);
+#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+    const Vec3& xi = particles.x[i];
+    std::array<std::array<int, 3>, 3> near;
+    std::array<int, 3> count;
+    for (int k = 0; k < 3; ++k)
+      count[k] = neighbour_cells(grid, box, k, grid.axis_index(k, xi[k]), near[k]);
+    auto& mine = partners[i];
+    for (int c = 0; c < count[2]; ++c)
+      for (int b = 0; b < count[1]; ++b)
+        for (int a = 0; a < count[0]; ++a) {
+          const int cell = grid.linear(near[0][a], near[1][b], near[2][c]);
+          for (std::uint32_t q = cell_start[cell]; q < cell_start[cell + 1]; ++q) {
+            const std::int32_t j = static_cast<std::int32_t>(cell_items[q]);
+            if (j <= i) continue;
+            const double cutoff = particles.r[i] + particles.r[j] + skin_;
+            if (box.min_image(xi - particles.x[j]).squaredNorm() < cutoff * cutoff)
+              mine.push_back(j);
+          }
+        }
+    std::sort(mine.begin(), mine.end());
+  }
+
+  // New list in (i, j) order; carry over the history of pairs that were listed before.
+  std::vector<Contact> fresh;
+  std::size_t total = 0;
+  for (const auto& list : partners) total += list.size();
+  fresh.reserve(total);
+  std::size_t old = 0, dropped_with_load = 0;
+  auto key = [](std::int64_t i, std::int64_t j) { return (i << 32) | j; };
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const std::int32_t j : partners[i]) {
+      const std::int64_t k = key(static_cast<std::int64_t>(i), j);
+      while (old < contacts_.size() && key(contacts_[old].i, contacts_[old].j) < k) {
+        if (contacts_[old].state.touching) ++dropped_with_load;
+        ++old;
+      }
+      Contact c{static_cast<std::int32_t>(i), j, ContactState{}};
+      if (old < contacts_.size() && key(contacts_[old].i, contacts_[old].j) == k) {
+        c.state = contacts_[old++].state;
+      }
+      fresh.push_back(c);
+    }
+  }
+  for (; old < contacts_.size(); ++old) {
+    if (contacts_[old].state.touching) ++dropped_with_load;
+  }
+  contacts_ = std::move(fresh);
+  x_at_build_ = particles.x;
+  build_incidence(n);
+  ++builds_;
+  return dropped_with_load;
+}
+
+void NeighborList::build_incidence(std::size_t n_particles) {
+  incidence_offset_.assign(n_particles + 1, 0);
+  for (const auto& c : contacts_) {
+    ++incidence_offset_[c.i + 1];
+    ++incidence_offset_[c.j + 1];
+  }
+  for (std::size_t p = 0; p < n_particles; ++p) incidence_offset_[p + 1] += incidence_offset_[p];
+  incidence_.resize(incidence_offset_.back());
+  std::vector<std::uint32_t> fill(incidence_offset_.begin(), incidence_offset_.end() - 1);
+  for (std::uint32_t c = 0; c < contacts_.size(); ++c) {
+    incidence_[fill[contacts_[c].i]++] = c << 1;
+    incidence_[fill[contacts_[c].j]++] = (c << 1) | 1u;
+  }
+}
+
+}  // namespace gransweep

@@ -1,0 +1,18 @@
+add_executable(gransweep_tests
+  test_scene_loader.cpp
+  test_contact_law.cpp
+  test_impact.cpp
+  test_gas.cpp
+  test_neighbor_list.cpp
+  test_periodicity.cpp
+  test_determinism.cpp
+  test_stable_dt.cpp
+  test_dem_run_cli.cpp
+)
+target_link_libraries(gransweep_tests PRIVATE gransweep_core GTest::gtest_main)
+target_compile_definitions(gransweep_tests PRIVATE
+  DEM_RUN_PATH="$<TARGET_FILE:dem-run>"
+  GRANSWEEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(gransweep_tests dem-run)
+include(GoogleTest)
+gtest_discover_tests(gransweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,0 +1,129 @@
+// dem-run as a user runs it: exit codes, error lines naming JSON pointers, and a
+// summary.json that holds to schemas/summary.schema.json.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gransweep/json_schema.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+  int exit_code;
+  std::string err;
+};
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("gransweep-cli-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+Outcome dem_run(const std::string& args, const fs::path& work) {
+  const fs::path err = work / "stderr.txt";
+  const std::string cmd = std::string(DEM_RUN_PATH) + " " + args + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(err)};
+}
+
+fs::path write_scene(const fs::path& dir, const nlohmann::json& scene) {
+  const fs::path p = dir / "scene.json";
+  std::ofstream(p) << scene.dump(1);
+  return p;
+}
+
+nlohmann::json pair_scene() {
+  return nlohmann::json::parse(
+      read_file(fs::path(GRANSWEEP_SOURCE_DIR) / "sweeps/scenes/free-pair.json"));
+}
+
+TEST(DemRunCli, RunsTheExampleSceneAndWritesAValidSummary) {
+  const fs::path dir = fresh_dir("ok");
+  const Outcome o =
+      dem_run((fs::path(GRANSWEEP_SOURCE_DIR) / "sweeps/scenes/free-pair.json").string() +
+                  " --out " + (dir / "run").string() + " --threads 1 --quiet",
+              dir);
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(o.err, "");  // --quiet
+  const nlohmann::json summary = nlohmann::json::parse(read_file(dir / "run/summary.json"));
+  const std::string schema =
+      read_file(fs::path(GRANSWEEP_SOURCE_DIR) / "schemas/summary.schema.json");
+  const auto errors = gransweep::validate_against_schema(summary, schema.c_str());
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  EXPECT_EQ(summary["particles"], 2);
+  EXPECT_EQ(summary["final_particles"].size(), 2u);
+  EXPECT_LT(summary["energy"]["balance_error"].get<double>(), 1e-3);
+  EXPECT_GT(summary["energy"]["dissipated"]["normal"].get<double>(), 0.0);
+  EXPECT_EQ(summary["time_step"]["limiting_mode"], "rolling");
+  for (const auto& entry : fs::directory_iterator(dir / "run"))  // no temp file left behind
+    EXPECT_EQ(entry.path().filename(), "summary.json");
+}
+
+TEST(DemRunCli, BadSceneExitsTwoWithOneLinePerErrorNamingThePointer) {
+  const fs::path dir = fresh_dir("bad");
+  nlohmann::json scene = pair_scene();
+  scene["contact"]["mup"] = 0.4;     // typo: unknown key
+  scene["density"] = "heavy";        // wrong type
+  scene["particles"][1].erase("r");  // missing key
+  const Outcome o =
+      dem_run(write_scene(dir, scene).string() + " --out " + (dir / "run").string(), dir);
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find("error: /contact/mup: unknown key"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("error: /density:"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("error: /particles/1"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(dir / "run"));  // nothing written for a refused scene
+}
+
+TEST(DemRunCli, DtAboveTheStableStepIsRefused) {
+  const fs::path dir = fresh_dir("dt");
+  nlohmann::json scene = pair_scene();
+  scene["time"] = {{"duration", 1e-4}, {"dt", 1e-6}};
+  const Outcome o =
+      dem_run(write_scene(dir, scene).string() + " --out " + (dir / "run").string(), dir);
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find("error: /time/dt:"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("rolling"), std::string::npos) << o.err;
+}
+
+TEST(DemRunCli, ViolentImpactStopsWithExitThreeNamingStepAndParticles) {
+  const fs::path dir = fresh_dir("violent");
+  nlohmann::json scene = pair_scene();
+  scene["particles"][0]["v"] = {400.0, 0.0, 0.0};
+  const Outcome o =
+      dem_run(write_scene(dir, scene).string() + " --out " + (dir / "run").string(), dir);
+  EXPECT_EQ(o.exit_code, 3) << o.err;
+  EXPECT_NE(o.err.find("numerical failure: step "), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("particles 0 and 1 overlap by"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(dir / "run/summary.json"));
+}
+
+TEST(DemRunCli, MissingOutOptionIsAUsageError) {
+  const fs::path dir = fresh_dir("usage");
+  const Outcome o = dem_run(write_scene(dir, pair_scene()).string(), dir);
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find("--out"), std::string::npos) << o.err;
+}
+
+TEST(DemRunCli, UnreadableSceneFileIsInvalidInput) {
+  const fs::path dir = fresh_dir("missing");
+  const Outcome o = dem_run((dir / "nope.json").string() + " --out " + (dir / "run").string(), dir);
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find("nope.json"), std::string::npos) << o.err;
+}
+
+}  // namespace

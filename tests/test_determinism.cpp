@@ -1,0 +1,55 @@
+// Same scene, same result, bit for bit, whatever the OpenMP thread count.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstring>
+
+#include "gransweep/stable_dt.hpp"
+#include "test_support.hpp"
+
+namespace gransweep::testing {
+namespace {
+
+struct Snapshot {
+  std::vector<Vec3> x, v, w;
+  EnergyLedger ledger;
+};
+
+Snapshot run_with_threads(int threads) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  GasSpec g;
+  g.count = 2500;  // above the serial threshold, so loops really run on several threads
+  g.r_min = 60e-6;
+  g.r_max = 200e-6;
+  g.solid_fraction = 0.35;
+  g.speed = 2.0;
+  g.spin = 2000.0;
+  g.seed = 42;
+  auto [box, particles] = make_gas(g);
+  ContactParams c;  // every effect on: friction, rolling, twisting, damping, E_r = 2
+  c.kr = 1e-5;
+  c.ktw = 1e-5;
+  const double dt = 0.15 * estimate_stable_step(c, particles).dt;
+  System s(box, particles, c, SystemConfig{dt, 0.4 * 60e-6, 0.5});
+  s.run(800);
+  omp_set_num_threads(saved);
+  return {s.particles().x, s.particles().v, s.particles().w, s.ledger()};
+}
+
+bool bitwise_equal(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveBitwiseIdenticalResults) {
+  const Snapshot one = run_with_threads(1);
+  const Snapshot two = run_with_threads(2);
+  EXPECT_TRUE(bitwise_equal(one.x, two.x));
+  EXPECT_TRUE(bitwise_equal(one.v, two.v));
+  EXPECT_TRUE(bitwise_equal(one.w, two.w));
+  EXPECT_EQ(std::memcmp(&one.ledger, &two.ledger, sizeof(EnergyLedger)), 0);
+  EXPECT_GT(one.ledger.dissipated().tangential, 0.0);  // friction really acted
+}
+
+}  // namespace
+}  // namespace gransweep::testing
