@@ -1,3 +1,9 @@
+# HDF5 (C++ API) for checkpoints, specimens, series and snapshots (src/h5_io.cpp).
+# Only the CXX component: the C one needs the C language enabled (FindHDF5 try-compiles a
+# .c file), and HDF5_LIBRARIES of the CXX component already holds libhdf5 itself.
+# HDF5_DEFINITIONS is left out on purpose: h5c++ reports -DHDF_NO_NAMESPACE there.
+find_package(HDF5 REQUIRED COMPONENTS CXX)
+
 add_library(gransweep_core
   src/scene_loader.cpp
   src/json_schema.cpp
@@ -6,11 +12,19 @@ add_library(gransweep_core
   src/system.cpp
   src/summary.cpp
   src/free_run.cpp
+  src/h5_io.cpp
+  src/specimen.cpp
+  src/shear_series.cpp
+  src/shear_run.cpp
+  src/window_stats.cpp
 )
 target_include_directories(gransweep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${VALIJSON_INCLUDE_DIR})
 target_link_libraries(gransweep_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                                             OpenMP::OpenMP_CXX gransweep_schema_headers)
+# PUBLIC: h5_io.hpp includes <H5Cpp.h>.
+target_include_directories(gransweep_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(gransweep_core PUBLIC ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_compile_definitions(gransweep_core PRIVATE
   GRANSWEEP_VERSION="${GRANSWEEP_GIT_DESCRIBE}"
   GRANSWEEP_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")

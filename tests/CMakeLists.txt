@@ -8,6 +8,9 @@ add_executable(gransweep_tests
   test_determinism.cpp
   test_stable_dt.cpp
   test_dem_run_cli.cpp
+  test_h5_io.cpp
+  test_shear.cpp
+  test_resume.cpp
 )
 target_link_libraries(gransweep_tests PRIVATE gransweep_core GTest::gtest_main)
 target_compile_definitions(gransweep_tests PRIVATE
@@ -15,4 +18,7 @@ target_compile_definitions(gransweep_tests PRIVATE
   GRANSWEEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(gransweep_tests dem-run)
 include(GoogleTest)
-gtest_discover_tests(gransweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# One OpenMP thread per test process: ctest runs two tests at once on two cores, and
+# the determinism test sets its own thread counts.
+gtest_discover_tests(gransweep_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)

@@ -1,5 +1,6 @@
 // dem-run: the worker executable. One scene in, one run directory out.
 //   dem-run SCENE.json --out DIR [--threads N] [--quiet]
+//   dem-run --resume DIR [--threads N] [--quiet]     (continue from DIR/checkpoint.h5)
 // Exit codes: 0 done, 2 invalid input, 3 numerical failure, 1 anything else.
 #include <omp.h>
 #include <unistd.h>
@@ -8,13 +9,16 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "gransweep/errors.hpp"
 #include "gransweep/free_run.hpp"
 #include "gransweep/scene.hpp"
+#include "gransweep/shear_run.hpp"
 #include "gransweep/summary.hpp"
 
 namespace {
@@ -40,6 +44,39 @@ gransweep::ProgressFn make_progress(bool quiet, const std::string& phase) {
   };
 }
 
+// Shear progress: phase, percent, steps/s and ETA.
+gransweep::RunProgress make_phase_progress(bool quiet) {
+  if (quiet) return {};
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  struct State {
+    std::string phase;
+    int last = -1;
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  };
+  auto st = std::make_shared<State>();
+  return [tty, st](const std::string& phase, double fraction, double steps_per_second) {
+    if (phase != st->phase) {
+      if (tty && !st->phase.empty()) std::fputc('\n', stderr);
+      st->phase = phase;
+      st->last = -1;
+      st->start = std::chrono::steady_clock::now();
+    }
+    const int percent = static_cast<int>(fraction * 100.0);
+    if (percent == st->last || (!tty && percent / 5 == st->last / 5 && fraction < 1.0)) return;
+    st->last = percent;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - st->start).count();
+    const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+    if (steps_per_second > 0)
+      std::fprintf(stderr, "%s[%s] %3d%%  %.3g steps/s  ETA %.0f s%s", tty ? "\r" : "",
+                   phase.c_str(), percent, steps_per_second, eta, tty ? "" : "\n");
+    else
+      std::fprintf(stderr, "%s[%s] %3d%%%s", tty ? "\r" : "", phase.c_str(), percent,
+                   tty ? "" : "\n");
+    std::fflush(stderr);
+  };
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -47,8 +84,15 @@ int main(int argc, char** argv) {
   std::string scene_path, out_dir;
   int threads = 0;
   bool quiet = false;
-  app.add_option("scene", scene_path, "scene JSON file (schemas/scene.schema.json)")->required();
-  app.add_option("--out", out_dir, "run directory to write summary.json into")->required();
+  std::string resume_dir;
+  auto* scene_opt =
+      app.add_option("scene", scene_path, "scene JSON file (schemas/scene.schema.json)");
+  auto* out_opt = app.add_option("--out", out_dir, "run directory to write summary.json into");
+  auto* resume_opt = app.add_option("--resume", resume_dir,
+                                    "continue the run in DIR from its checkpoint (shear scenes)");
+  resume_opt->excludes(scene_opt)->excludes(out_opt);
+  scene_opt->needs(out_opt);
+  out_opt->needs(scene_opt);
   app.add_option("--threads", threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   app.add_flag("--quiet", quiet, "no progress output");
@@ -59,12 +103,35 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitInvalid;
   }
   if (threads > 0) omp_set_num_threads(threads);
+  if (scene_path.empty() && resume_dir.empty()) {
+    std::cerr << "error: give a SCENE with --out DIR, or --resume DIR\n";
+    return kExitInvalid;
+  }
+  const bool resume = !resume_dir.empty();
+  if (resume) {
+    out_dir = resume_dir;
+    scene_path = resume_dir + "/scene.json";
+  }
 
   try {
     const gransweep::Scene scene = gransweep::load_scene_file(scene_path);
+    if (resume && std::filesystem::exists(out_dir + "/summary.json")) {
+      if (!quiet) std::cerr << "dem-run: " << out_dir << " is already complete\n";
+      return kExitOk;
+    }
     std::filesystem::create_directories(out_dir);
-    nlohmann::json summary = gransweep::run_free_scene(scene, make_progress(quiet, scene.kind));
-    gransweep::write_file_atomically(out_dir + "/summary.json", summary.dump(2) + "\n");
+    if (scene.kind == "free") {
+      nlohmann::json summary = gransweep::run_free_scene(scene, make_progress(quiet, scene.kind));
+      gransweep::write_file_atomically(out_dir + "/summary.json", summary.dump(2) + "\n");
+      return kExitOk;
+    }
+    if (!resume) {  // the scene as run, for --resume, with its specimen path resolved
+      std::ifstream in(scene_path);
+      nlohmann::json copy = nlohmann::json::parse(in);
+      if (!scene.specimen.file.empty()) copy["specimen"]["file"] = scene.specimen.file;
+      gransweep::write_file_atomically(out_dir + "/scene.json", copy.dump(2) + "\n");
+    }
+    gransweep::run_shear_scene(scene, out_dir, resume, make_phase_progress(quiet));
     return kExitOk;
   } catch (const gransweep::InvalidInput& e) {
     for (const auto& line : e.errors()) std::cerr << "error: " << line << "\n";

@@ -14,7 +14,8 @@ namespace gransweep {
 
 Particles make_particles(const Scene& scene) {
   Particles p;
-  for (const auto& q : scene.particles) p.add(q.x, q.v, q.w, q.r, scene.density);
+  for (const auto& q : scene.particles)
+    p.add(q.x, q.v, q.w, q.r, scene.density, scene.numerics.rotational_inertia_scale);
   return p;
 }
 

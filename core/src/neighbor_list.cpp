@@ -89,7 +89,16 @@ bool NeighborList::needs_rebuild(const Box& box, const Particles& particles) con
   return moved;
 }
 
-std::size_t NeighborList::rebuild(const Box& box, const Particles& particles) {
+void NeighborList::restore(std::vector<Contact> contacts, std::vector<Vec3> x_at_build,
+                           std::size_t builds, std::size_t n_particles) {
+  contacts_ = std::move(contacts);
+  x_at_build_ = std::move(x_at_build);
+  builds_ = builds;
+  build_incidence(n_particles);
+}
+
+std::size_t NeighborList::rebuild(const Box& box, const Particles& particles,
+                                  const std::vector<std::uint8_t>* group) {
   const std::size_t n = particles.size();
   const double r_max = *std::max_element(particles.r.begin(), particles.r.end());
   const CellGrid grid = make_grid(box, particles, 2.0 * r_max + skin_);
@@ -116,6 +125,7 @@ std::size_t NeighborList::rebuild(const Box& box, const Particles& particles) {
 #pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
     const Vec3& xi = particles.x[i];
+    const bool i_free = group == nullptr || (*group)[i] == 0;
     std::array<std::array<int, 3>, 3> near;
     std::array<int, 3> count;
     for (int k = 0; k < 3; ++k)
@@ -127,7 +137,7 @@ std::size_t NeighborList::rebuild(const Box& box, const Particles& particles) {
           const int cell = grid.linear(near[0][a], near[1][b], near[2][c]);
           for (std::uint32_t q = cell_start[cell]; q < cell_start[cell + 1]; ++q) {
             const std::int32_t j = static_cast<std::int32_t>(cell_items[q]);
-            if (j <= i) continue;
+            if (j <= i || (!i_free && (*group)[j] != 0)) continue;
             const double cutoff = particles.r[i] + particles.r[j] + skin_;
             if (box.min_image(xi - particles.x[j]).squaredNorm() < cutoff * cutoff)
               mine.push_back(j);

@@ -1,9 +1,12 @@
 // Scene loading in four stages, each reporting every problem it finds at once:
 //   1. JSON syntax,
-//   2. the JSON Schema (schemas/scene.schema.json, embedded at build time),
-//   3. defaults (ktw = kr and mu_tw = mu_r when absent),
+//   2. the JSON Schema (schemas/scene.schema.json, embedded at build time), which also
+//      refuses the keys of the other kind,
+//   3. defaults (Scene's own, plus ktw = kr and mu_tw = mu_r when absent) and the
+//      specimen file resolved against the scene's directory,
 //   4. checks a schema cannot express (they need several values together),
-// and finally periodic positions are wrapped into [0, L).
+// and finally free-scene positions are wrapped into [0, L) on periodic axes.
+// A simple_shear specimen is not scaled here: the kernel applies specimen.scale.
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -105,10 +108,54 @@ const Json& section(const Json& doc, const char* key) {
   return it == doc.end() ? empty : *it;
 }
 
-// Fills a Scene from a schema-valid document; absent values keep Scene's defaults.
-Scene build(const Json& doc) {
+void build_specimen(const Json& doc, Scene& s) {
+  const Json& spec = section(doc, "specimen");
+  SpecimenSpec& sp = s.specimen;
+  read_vec3(spec, "box_mm", sp.box_mm);
+  if (auto fr = spec.find("fractions"); fr != spec.end()) {
+    sp.fractions.clear();
+    for (const Json& f : *fr) {
+      sp.fractions.push_back({f.at("radius_um").get<double>(), f.at("count").get<int>()});
+    }
+  }
+  read(spec, "scale", sp.scale);
+  read(spec, "density", s.density);
+  read(spec, "seed", sp.seed);
+  read(spec, "file", sp.file);
+  if (!sp.file.empty() && !s.source_dir.empty() && std::filesystem::path(sp.file).is_relative()) {
+    sp.file = (std::filesystem::path(s.source_dir) / sp.file).string();
+  }
+
+  const Json& prep = section(spec, "preparation");
+  Preparation& p = sp.preparation;
+  read(prep, "mu_p", p.mu_p);
+  read(prep, "mu_r", p.mu_r);
+  read(prep, "local_damping", p.local_damping);
+  read(prep, "initial_fraction", p.initial_fraction);
+  read(prep, "max_compression_rate", p.max_compression_rate);
+  read(prep, "stress_tolerance", p.stress_tolerance);
+  read(prep, "unbalanced_force_ratio", p.unbalanced_force_ratio);
+  read(prep, "kinetic_ratio", p.kinetic_ratio);
+  read(prep, "max_steps", p.max_steps);
+
+  const Json& loading = section(doc, "loading");
+  Loading& l = s.loading;
+  read(loading, "normal_stress_kpa", l.normal_stress_kpa);
+  read(loading, "mode", l.mode);
+  read(loading, "shear_velocity", l.shear_velocity);
+  read(loading, "max_strain", l.max_strain);
+  read(loading, "strain_amplitude", l.strain_amplitude);
+  read(loading, "cycles", l.cycles);
+  read(loading, "steady_from", l.steady_from);
+}
+
+// Fills a Scene from a schema-valid document; absent values keep Scene's defaults. The
+// schema has already refused the keys the scene's kind does not use.
+Scene build(const Json& doc, const std::string& source_dir) {
   Scene s;
   s.kind = doc.at("kind").get<std::string>();
+  s.source_dir = source_dir;
+  const bool shear = s.kind == "simple_shear";
 
   const Json& box = section(doc, "box");
   read_vec3(box, "size", s.box.size);
@@ -144,21 +191,43 @@ Scene build(const Json& doc) {
     }
   }
 
+  if (shear) build_specimen(doc, s);
+
   const Json& numerics = section(doc, "numerics");
   read(numerics, "skin", s.numerics.skin);
   read(numerics, "max_overlap", s.numerics.max_overlap);
+  read(numerics, "rotational_inertia_scale", s.numerics.rotational_inertia_scale);
+  read(numerics, "servo_gain", s.numerics.servo_gain);
 
-  const Json& time = section(doc, "time");
+  // The step lives in "time" for free scenes and in "numerics" for simple_shear ones.
+  const Json& time = section(doc, shear ? "numerics" : "time");
   read(time, "duration", s.time.duration);
   if (auto dt = time.find("dt"); dt != time.end()) s.time.dt = dt->get<double>();
   read(time, "dt_safety", s.time.dt_safety);
 
-  read(section(doc, "output"), "final_state", s.output.final_state);
+  const Json& output = section(doc, "output");
+  read(output, "final_state", s.output.final_state);
+  read(output, "every_strain", s.output.every_strain);
+  read(output, "snapshots_at_strain", s.output.snapshots_at_strain);
+  read(output, "checkpoint_every_steps", s.output.checkpoint_every_steps);
+  read(output, "checkpoint_every_minutes", s.output.checkpoint_every_minutes);
   return s;
 }
 
-// The checks that involve several values, one line per problem.
-std::vector<std::string> check(const Scene& s) {
+// x and y printed with 6 digits, or, when those look alike, in the shortest form that
+// reads back exactly (so the two never print alike).
+std::pair<std::string, std::string> distinct(double x, double y) {
+  if (num(x) != num(y)) return {num(x), num(y)};
+  auto exact = [](double v) {
+    char buf[32];
+    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    return ec == std::errc() ? std::string(buf, end) : num(v, 17);
+  };
+  return {exact(x), exact(y)};
+}
+
+// The checks of a free scene that involve several values, one line per problem.
+std::vector<std::string> check_free(const Scene& s) {
   std::vector<std::string> errors;
   // JSON text cannot hold inf or nan (an overflowing number is a parse error), so this
   // only guards the invariant that a Scene never carries one.
@@ -186,12 +255,74 @@ std::vector<std::string> check(const Scene& s) {
   const double needed = 2 * (2 * r_max + s.numerics.skin * r_min);
   for (int k = 0; k < 3; ++k) {
     if (s.box.periodic[k] && !(s.box.size[k] > needed)) {
-      // Enough digits that the two numbers never print alike.
-      const int digits = num(s.box.size[k]) == num(needed) ? 17 : 6;
-      errors.push_back("/box/size/" + std::to_string(k) + ": periodic length " +
-                       num(s.box.size[k], digits) + " must exceed 2*(2*r_max + skin*r_min) = " +
-                       num(needed, digits) + " (r_max " + num(r_max) + ", r_min " + num(r_min) +
-                       ", skin " + num(s.numerics.skin) + ") so each pair has one periodic image");
+      const auto [length, bound] = distinct(s.box.size[k], needed);
+      errors.push_back("/box/size/" + std::to_string(k) + ": periodic length " + length +
+                       " must exceed 2*(2*r_max + skin*r_min) = " + bound + " (r_max " +
+                       num(r_max) + ", r_min " + num(r_min) + ", skin " + num(s.numerics.skin) +
+                       ") so each pair has one periodic image");
+    }
+  }
+  return errors;
+}
+
+// Largest number of particles a simple_shear specimen may have after scaling.
+constexpr long long kMaxShearParticles = 2000000;
+
+// The checks of a simple_shear scene that involve several values, one line per problem.
+std::vector<std::string> check_shear(const Scene& s) {
+  std::vector<std::string> errors;
+  const SpecimenSpec& sp = s.specimen;
+  const Loading& l = s.loading;
+  const bool monotonic = l.mode == "monotonic";
+
+  if (monotonic && !(l.steady_from < l.max_strain)) {
+    errors.push_back(
+        "/loading/steady_from: the steady window must start below loading.max_strain = " +
+        num(l.max_strain) + ", got " + num(l.steady_from));
+  }
+
+  // The periodic x and z lengths after scaling, against the largest neighbour cutoff
+  // (as for a free scene's periodic axes), all in mm.
+  auto [lo, hi] = std::minmax_element(
+      sp.fractions.begin(), sp.fractions.end(),
+      [](const SizeFraction& a, const SizeFraction& b) { return a.radius_um < b.radius_um; });
+  const double r_min = lo->radius_um, r_max = hi->radius_um;  // um
+  const double needed = 2 * (2 * r_max + s.numerics.skin * r_min) / 1000;
+  const double factor = std::cbrt(sp.scale);
+  for (int k : {0, 2}) {
+    const double length = sp.box_mm[k] * factor;
+    if (!(length > needed)) {
+      const auto [shown, bound] = distinct(length, needed);
+      errors.push_back("/specimen/box_mm/" + std::to_string(k) + ": periodic length " + shown +
+                       " mm (box_mm " + num(sp.box_mm[k]) + " x scale^(1/3) " + num(factor) +
+                       ") must exceed 2*(2*r_max + skin*r_min) = " + bound + " mm (r_max " +
+                       num(r_max) + " um, r_min " + num(r_min) + " um, skin " +
+                       num(s.numerics.skin) + ") so each pair has one periodic image");
+    }
+  }
+
+  // Counts are at most 2e6 and scale at most 100 (schema), so this cannot overflow.
+  long long total = 0;
+  for (const SizeFraction& f : sp.fractions) {
+    total += std::max(1LL, std::llround(f.count * sp.scale));
+  }
+  if (total > kMaxShearParticles) {
+    errors.push_back("/specimen/scale: the scaled specimen would have " + std::to_string(total) +
+                     " particles (each count x scale " + num(sp.scale) +
+                     ", rounded), above the limit of " + std::to_string(kMaxShearParticles));
+  }
+
+  const double travelled = monotonic ? l.max_strain : 4 * l.strain_amplitude * l.cycles;
+  const char* what =
+      monotonic ? "loading.max_strain" : "4 * loading.strain_amplitude * loading.cycles";
+  for (std::size_t i = 0; i < s.output.snapshots_at_strain.size(); ++i) {
+    const double at = s.output.snapshots_at_strain[i];
+    // Relative slack for round-off in 4 * amplitude * cycles, so that 1.2 stays allowed
+    // whichever way 4 * 0.1 * 3 rounds.
+    if (at > travelled * (1 + 1e-12)) {
+      const auto [shown, bound] = distinct(at, travelled);
+      errors.push_back("/output/snapshots_at_strain/" + std::to_string(i) + ": strain " + shown +
+                       " is beyond the total strain travelled, " + bound + " (" + what + ")");
     }
   }
   return errors;
@@ -199,13 +330,14 @@ std::vector<std::string> check(const Scene& s) {
 
 }  // namespace
 
-Scene load_scene_text(const std::string& json_text) {
+Scene load_scene_text(const std::string& json_text, const std::string& source_dir) {
   const Json doc = parse(json_text);
   if (auto errors = validate_against_schema(doc, schemas::kSceneSchema); !errors.empty()) {
     fail(std::move(errors));
   }
-  Scene scene = build(doc);
-  if (auto errors = check(scene); !errors.empty()) fail(std::move(errors));
+  Scene scene = build(doc, source_dir);
+  auto errors = scene.kind == "simple_shear" ? check_shear(scene) : check_free(scene);
+  if (!errors.empty()) fail(std::move(errors));
   for (ParticleInit& p : scene.particles) scene.box.wrap(p.x);
   return scene;
 }
@@ -220,7 +352,10 @@ Scene load_scene_file(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) fail({"/: cannot read scene file \"" + path + "\""});
-  return load_scene_text(text.str());
+  // Absolute, so that a relative specimen file still resolves after a chdir.
+  std::filesystem::path dir = std::filesystem::absolute(path, ec).parent_path();
+  if (ec) dir = std::filesystem::path(path).parent_path();
+  return load_scene_text(text.str(), dir.lexically_normal().string());
 }
 
 }  // namespace gransweep

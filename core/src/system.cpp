@@ -19,12 +19,52 @@ constexpr std::size_t kParticleChunk = 1024;
 
 System::System(const Box& box, Particles particles, const ContactParams& contact,
                const SystemConfig& config)
+    : System(box, particles, std::vector<std::uint8_t>(particles.size(), 0), contact, config) {}
+
+System::System(const Box& box, Particles particles, std::vector<std::uint8_t> group,
+               const ContactParams& contact, const SystemConfig& config)
     : box_(box),
       particles_(std::move(particles)),
+      group_(std::move(group)),
       contact_(contact),
       config_(config),
       neighbors_(config.skin_length) {
   for (auto& x : particles_.x) box_.wrap(x);
+  select_kernel();
+  index_groups();
+  neighbors_.rebuild(box_, particles_, &group_);
+  // Loads at t = 0: springs do not advance (zero increment), and the energy of contacts
+  // that already overlap is the initial stored energy, not work.
+  restart_phase();
+}
+
+System::System(SystemState state, const ContactParams& contact, const SystemConfig& config)
+    : box_(state.box),
+      particles_(std::move(state.particles)),
+      group_(std::move(state.group)),
+      contact_(contact),
+      config_(config),
+      neighbors_(config.skin_length),
+      ledger_(state.ledger),
+      step_(state.step) {
+  select_kernel();
+  index_groups();
+  neighbors_.restore(std::move(state.contacts), std::move(state.x_at_build), state.neighbor_builds,
+                     particles_.size());
+}
+
+SystemState System::export_state() const {
+  return SystemState{box_,
+                     particles_,
+                     group_,
+                     neighbors_.contacts(),
+                     neighbors_.x_at_build(),
+                     neighbors_.builds(),
+                     ledger_,
+                     step_};
+}
+
+void System::select_kernel() {
   // Dispatch once to the instantiation holding exactly the effects this scene uses.
   const bool r = contact_.rolling_acts(), t = contact_.twisting_acts(), d = contact_.damping_acts();
   using K = void (System::*)(double);
@@ -37,13 +77,57 @@ System::System(const Box& box, Particles particles, const ContactParams& contact
                              {&System::compute_contacts<Effects<true, true, false>>,
                               &System::compute_contacts<Effects<true, true, true>>}}};
   contact_kernel_ = table[r][t][d];
+}
 
-  neighbors_.rebuild(box_, particles_);
-  // Loads at t = 0: springs do not advance (zero increment), and the energy of contacts
-  // that already overlap is the initial stored energy, not work.
+void System::index_groups() {
+  for (auto& m : members_) m.clear();
+  for (std::uint32_t p = 0; p < group_.size(); ++p) members_[group_[p]].push_back(p);
+}
+
+void System::restart_phase() {
   evaluate_contacts(0.0);
   gather_loads();
+  ledger_ = EnergyLedger{};
   update_ledger(true);
+}
+
+void System::open_axis_with_platens(int axis, std::vector<std::uint8_t> group) {
+  group_ = std::move(group);
+  index_groups();
+  box_.periodic[axis] = false;
+  // Pairs between platen particles, and contacts across the face just cut, leave the
+  // list; every other contact keeps its history.
+  neighbors_.rebuild(box_, particles_, &group_);
+  restart_phase();
+}
+
+void System::set_group_velocity(Group g, const Vec3& v) {
+  for (const std::uint32_t p : members_[static_cast<int>(g)]) {
+    particles_.v[p] = v;
+    particles_.w[p].setZero();
+  }
+}
+
+Vec3 System::group_force(Group g) const {
+  Vec3 f = Vec3::Zero();
+  for (const std::uint32_t p : members_[static_cast<int>(g)]) f += particles_.f[p];
+  return f;
+}
+
+const std::vector<std::uint32_t>& System::group_members(Group g) const {
+  return members_[static_cast<int>(g)];
+}
+
+void System::scale_axis(int axis, double factor) {
+  box_.size[axis] *= factor;
+  for (auto& x : particles_.x) x[axis] *= factor;
+}
+
+double System::platen_power_sum() const {
+  double sum = 0;
+  for (int g = 1; g < 3; ++g)
+    for (const std::uint32_t p : members_[g]) sum += particles_.f[p].dot(particles_.v[p]);
+  return sum;
 }
 
 void System::step() {
@@ -52,18 +136,34 @@ void System::step() {
   drift();
   ++step_;
   if (neighbors_.needs_rebuild(box_, particles_)) {
-    if (neighbors_.rebuild(box_, particles_) != 0) {
+    if (neighbors_.rebuild(box_, particles_, &group_) != 0) {
       std::ostringstream msg;
       msg << "step " << step_ << ": a loaded contact left the neighbour list (skin "
           << neighbors_.skin() << " m too small for this motion)";
       throw NumericalFailure(msg.str());
     }
   }
+  // Boundary work: the platens' displacement this step against the contact force on
+  // them, trapezoid over the step (platen velocities are constant within a step).
+  const double power_old = platen_power_sum();
   evaluate_contacts(dt);
   gather_loads();
+  if (local_damping_ > 0) apply_local_damping();
+  ledger_.work_in -= 0.5 * dt * (power_old + platen_power_sum());
   kick(0.5 * dt);
   check_finite();
   update_ledger(false);
+}
+
+void System::apply_local_damping() {
+  auto& P = particles_;
+  const double a = local_damping_;
+  for (const std::uint32_t p : members_[0]) {
+    for (int k = 0; k < 3; ++k) {
+      if (P.v[p][k] != 0) P.f[p][k] -= std::copysign(a * std::abs(P.f[p][k]), P.v[p][k]);
+      if (P.w[p][k] != 0) P.t[p][k] -= std::copysign(a * std::abs(P.t[p][k]), P.w[p][k]);
+    }
+  }
 }
 
 void System::evaluate_contacts(double spring_dt) {
@@ -79,7 +179,7 @@ void System::compute_contacts(double spring_dt) {
   chunks_.assign(n_chunks, ChunkSums{});
   const auto& P = particles_;
 
-#pragma omp parallel for schedule(static) if (n_chunks > 1)
+#pragma omp parallel for schedule(static) if (n_contacts > 4 * kParallelMin)
   for (std::int64_t ch = 0; ch < static_cast<std::int64_t>(n_chunks); ++ch) {
     ChunkSums sums;
     const std::size_t end = std::min(n_contacts, (ch + 1) * kContactChunk);
@@ -159,6 +259,7 @@ void System::kick(double half_dt) {
   const auto n = static_cast<std::int64_t>(P.size());
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::int64_t p = 0; p < n; ++p) {
+    if (group_[p] != 0) continue;  // platens move as the driver prescribes
     P.v[p] += (half_dt * P.inv_m[p]) * P.f[p];
     P.w[p] += (half_dt * P.inv_inertia[p]) * P.t[p];
   }
@@ -189,11 +290,12 @@ void System::update_ledger(bool initial) {
   const std::size_t n = P.size();
   const std::size_t n_chunks = (n + kParticleChunk - 1) / kParticleChunk;
   std::vector<double> trans(n_chunks, 0.0), rot(n_chunks, 0.0);
-#pragma omp parallel for schedule(static) if (n_chunks > 1)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::int64_t ch = 0; ch < static_cast<std::int64_t>(n_chunks); ++ch) {
     double et = 0, er = 0;
     const std::size_t end = std::min(n, (ch + 1) * kParticleChunk);
     for (std::size_t p = ch * kParticleChunk; p < end; ++p) {
+      if (group_[p] != 0) continue;  // platens are boundary, not system
       et += P.m[p] * P.v[p].squaredNorm();
       er += P.inertia[p] * P.w[p].squaredNorm();
     }
@@ -248,6 +350,70 @@ std::vector<std::pair<int, int>> System::touching_pairs() const {
     if (c.state.touching) out.emplace_back(c.i, c.j);
   }
   return out;
+}
+
+Eigen::Matrix3d System::contact_virial() const {
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  const auto& contacts = neighbors_.contacts();
+  if (results_.size() != contacts.size()) return sum;
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    if (!contacts[c].state.touching) continue;
+    const Vec3 l = box_.min_image(particles_.x[contacts[c].i] - particles_.x[contacts[c].j]);
+    sum += l * results_[c].force_a.transpose();
+  }
+  return sum;
+}
+
+std::vector<Eigen::Matrix3d> System::particle_stresses() const {
+  std::vector<Eigen::Matrix3d> sigma(particles_.size(), Eigen::Matrix3d::Zero());
+  const auto& contacts = neighbors_.contacts();
+  if (results_.size() != contacts.size()) return sigma;
+  const auto& P = particles_;
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    const Contact& k = contacts[c];
+    if (!k.state.touching) continue;
+    const Vec3 d = box_.min_image(P.x[k.i] - P.x[k.j]);
+    const double dist = d.norm();
+    const Vec3 n = d / dist;
+    const double delta = P.r[k.i] + P.r[k.j] - dist;
+    const Vec3& f = results_[c].force_a;
+    sigma[k.i] += (-(P.r[k.i] - 0.5 * delta) * n) * f.transpose();
+    sigma[k.j] += ((P.r[k.j] - 0.5 * delta) * n) * (-f).transpose();
+  }
+  for (std::size_t p = 0; p < P.size(); ++p) sigma[p] /= 4.0 / 3.0 * M_PI * std::pow(P.r[p], 3);
+  return sigma;
+}
+
+ContactCounts System::contact_counts() const {
+  ContactCounts out;
+  const auto& contacts = neighbors_.contacts();
+  if (results_.size() != contacts.size()) return out;
+  double force_sum = 0;
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    const Contact& k = contacts[c];
+    if (!k.state.touching) continue;
+    const bool both_free = group_[k.i] == 0 && group_[k.j] == 0;
+    (both_free ? out.free_free : out.free_platen) += 1;
+    out.sliding += results_[c].sliding ? 1 : 0;
+    force_sum += results_[c].force_a.norm();
+  }
+  const std::size_t total = out.free_free + out.free_platen;
+  out.mean_force = total > 0 ? force_sum / static_cast<double>(total) : 0.0;
+  return out;
+}
+
+std::size_t System::group_contact_count(Group g) const {
+  const auto id = static_cast<std::uint8_t>(g);
+  std::size_t count = 0;
+  for (const auto& k : neighbors_.contacts())
+    count += (k.state.touching && (group_[k.i] == id || group_[k.j] == id)) ? 1 : 0;
+  return count;
+}
+
+double System::mean_free_net_force() const {
+  double sum = 0;
+  for (const std::uint32_t p : members_[0]) sum += particles_.f[p].norm();
+  return members_[0].empty() ? 0.0 : sum / static_cast<double>(members_[0].size());
 }
 
 std::size_t System::touching_count() const {

@@ -28,8 +28,15 @@ class NeighborList {
 
   // Rebuilds the pair list, keeping the state of pairs that stay listed. Returns the
   // stored energy-carrying contacts that had to be dropped (always 0 when the skin rule
-  // holds; a non-zero count is a bug the caller reports).
-  std::size_t rebuild(const Box& box, const Particles& particles);
+  // holds; a non-zero count is a bug the caller reports). With `group`, pairs of two
+  // non-free (platen) particles are not listed: they move rigidly together.
+  std::size_t rebuild(const Box& box, const Particles& particles,
+                      const std::vector<std::uint8_t>* group = nullptr);
+
+  // Restores a saved list exactly (checkpoint/resume).
+  void restore(std::vector<Contact> contacts, std::vector<Vec3> x_at_build, std::size_t builds,
+               std::size_t n_particles);
+  const std::vector<Vec3>& x_at_build() const { return x_at_build_; }
 
   std::vector<Contact>& contacts() { return contacts_; }
   const std::vector<Contact>& contacts() const { return contacts_; }

@@ -23,9 +23,11 @@ struct Particles {
 
   std::size_t size() const { return x.size(); }
 
-  void add(const Vec3& pos, const Vec3& vel, const Vec3& omega, double radius, double density) {
+  // inertia_scale multiplies the sphere's moment of inertia (rotational-inertia scaling).
+  void add(const Vec3& pos, const Vec3& vel, const Vec3& omega, double radius, double density,
+           double inertia_scale = 1.0) {
     const double mass = density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
-    const double moment = 0.4 * mass * radius * radius;
+    const double moment = inertia_scale * 0.4 * mass * radius * radius;
     x.push_back(pos);
     v.push_back(vel);
     w.push_back(omega);

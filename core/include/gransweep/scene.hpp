@@ -3,6 +3,7 @@
 // always complete.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,12 @@ struct ParticleInit {
 struct Numerics {
   double skin = 0.4;         // Verlet skin, in units of the smallest particle radius
   double max_overlap = 0.5;  // overlap / smaller radius beyond which a run fails (exit 3)
+  // Multiplies every particle's moment of inertia (a quasi-static speed-up: the rolling
+  // and twisting springs then no longer limit dt). 1 = physical spheres.
+  double rotational_inertia_scale = 1.0;
+  // Top-platen servo gain: the fraction of the normal-stress error the platen's motion
+  // would correct per step on its own contacts (the layer's compliance makes it less).
+  double servo_gain = 0.1;
 };
 
 struct TimeControl {
@@ -33,14 +40,66 @@ struct TimeControl {
 
 struct OutputControl {
   bool final_state = false;  // write final_particles[] into summary.json
+  // simple_shear only:
+  double every_strain = 0.005;              // series sampling interval in shear strain
+  std::vector<double> snapshots_at_strain;  // accumulated |strain| travelled at each snapshot
+  // Checkpoint cadence (HDF5, for dem-run --resume); whichever comes first, 0 = never.
+  std::uint64_t checkpoint_every_steps = 0;
+  double checkpoint_every_minutes = 10.0;
+};
+
+// One size class of the specimen.
+struct SizeFraction {
+  double radius_um = 100;
+  int count = 0;
+};
+
+// How the specimen is prepared: random loose packing, then consolidation to the target
+// normal stress with its own friction (so a sweep over the shear phase's mu_p shears one
+// and the same specimen) and local damping (preparation only).
+struct Preparation {
+  double mu_p = 0.1;
+  double mu_r = 0.1;
+  double local_damping = 0.7;          // Cundall non-viscous damping coefficient (0..1)
+  double initial_fraction = 0.3;       // solid fraction of the random loose packing
+  double max_compression_rate = 1000;  // 1/s, affine compression speed while loose
+  // Equilibrium criteria: all must hold for the specimen to count as consolidated.
+  double stress_tolerance = 0.01;        // |sigma_yy - target| / target
+  double unbalanced_force_ratio = 1e-3;  // mean |net force| / mean contact force
+  double kinetic_ratio = 1e-5;           // kinetic / stored energy
+  std::uint64_t max_steps = 2000000;     // give up (exit 1) beyond this
+};
+
+struct SpecimenSpec {
+  Vec3 box_mm{10.0, 10.0, 3.5};  // x (shear), y (height), z (depth) before scaling
+  std::vector<SizeFraction> fractions{{200, 2500}, {150, 5000}, {100, 10000}};
+  double scale = 1.0;  // multiplies every count and the box volume
+  std::uint64_t seed = 1;
+  Preparation preparation;
+  std::string file;  // a consolidated specimen (HDF5) to shear instead of preparing one
+};
+
+struct Loading {
+  double normal_stress_kpa = 700;
+  std::string mode = "monotonic";  // "monotonic" | "cyclic"
+  double shear_velocity = 0.1;     // m/s, top platen in +x
+  double max_strain = 0.25;        // monotonic
+  double strain_amplitude = 0.2;   // cyclic: triangular between +-amplitude
+  int cycles = 1;                  // cyclic
+  // Steady-state statistics window in strain (monotonic); cyclic runs use every cycle
+  // after the first.
+  double steady_from = 0.1;
 };
 
 struct Scene {
-  std::string kind = "free";
+  std::string kind = "free";  // "free" | "simple_shear"
+  std::string source_dir;     // directory of the scene file, for relative paths
   Box box;
   double density = 2650.0;  // kg/m^3
   ContactParams contact;
-  std::vector<ParticleInit> particles;
+  std::vector<ParticleInit> particles;  // free scenes
+  SpecimenSpec specimen;                // simple_shear scenes
+  Loading loading;                      // simple_shear scenes
   Numerics numerics;
   TimeControl time;
   OutputControl output;
@@ -48,7 +107,9 @@ struct Scene {
 
 // Parses, validates (JSON Schema + semantic checks) and applies defaults.
 // Throws InvalidInput whose lines each name a JSON pointer and what was expected.
-Scene load_scene_text(const std::string& json_text);
+// source_dir becomes Scene::source_dir, against which a relative specimen.file resolves;
+// load_scene_file passes the file's directory (absolute).
+Scene load_scene_text(const std::string& json_text, const std::string& source_dir = "");
 Scene load_scene_file(const std::string& path);
 
 }  // namespace gransweep

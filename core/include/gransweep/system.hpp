@@ -4,6 +4,7 @@
 // over fixed chunks, so results are bitwise identical for any thread count.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "gransweep/energy_ledger.hpp"
 #include "gransweep/neighbor_list.hpp"
 #include "gransweep/particles.hpp"
+#include "gransweep/system_state.hpp"
 
 namespace gransweep {
 
@@ -22,10 +24,28 @@ struct SystemConfig {
   double max_overlap = 0.5;  // overlap / smaller radius that fails the run
 };
 
+// Counts of the contacts that touch now.
+struct ContactCounts {
+  std::size_t free_free = 0;    // between two free particles
+  std::size_t free_platen = 0;  // between a free and a platen particle
+  std::size_t sliding = 0;      // at their Coulomb limit
+  double mean_force = 0;        // mean |contact force| (N)
+};
+
 class System {
  public:
+  // Every particle free.
   System(const Box& box, Particles particles, const ContactParams& contact,
          const SystemConfig& config);
+  // Particles with groups (Group): platen particles are not integrated; they move with
+  // the velocity the driver sets (set_group_velocity) and the work their contacts take
+  // from them is the boundary work W_in.
+  System(const Box& box, Particles particles, std::vector<std::uint8_t> group,
+         const ContactParams& contact, const SystemConfig& config);
+  // Continues exactly from a saved state (checkpoint or specimen).
+  System(SystemState state, const ContactParams& contact, const SystemConfig& config);
+
+  SystemState export_state() const;
 
   // One velocity-Verlet step. Throws NumericalFailure naming step, particle and cause.
   void step();
@@ -33,7 +53,39 @@ class System {
     for (std::uint64_t s = 0; s < steps; ++s) step();
   }
 
+  // Cundall local damping (preparation only): each free particle's force and torque
+  // components are reduced by alpha |F_k| in the direction of its velocity. 0 = off,
+  // and off costs nothing. Its energy is not part of the ledger.
+  void set_local_damping(double alpha) { local_damping_ = alpha; }
+
+  // Prescribed velocity (and zero spin) of every particle of a platen group.
+  void set_group_velocity(Group g, const Vec3& v);
+  // Total contact force on a group's particles from the current step.
+  Vec3 group_force(Group g) const;
+  const std::vector<std::uint32_t>& group_members(Group g) const;
+
+  // Affine rescaling of one axis (positions and box length), for consolidation in a
+  // periodic box.
+  void scale_axis(int axis, double factor);
+  // The cut that turns a periodic consolidation into a sheared layer: assigns particle
+  // groups and makes the axis open. Contacts keep their history; the ledger restarts.
+  void open_axis_with_platens(int axis, std::vector<std::uint8_t> group);
+  // Starts a new phase (e.g. shear after preparation, with other contact parameters):
+  // loads re-evaluated without advancing the springs, ledger restarted from here.
+  void restart_phase();
+
+  // sum over touching contacts of l (x_A - x_B) outer f_A; divide by volume for stress.
+  Eigen::Matrix3d contact_virial() const;
+  // Per-particle stress sigma^p = 1/V_p sum_c r^c outer f^c (paper eq. 16).
+  std::vector<Eigen::Matrix3d> particle_stresses() const;
+  ContactCounts contact_counts() const;
+  // Touching contacts with a particle of group g.
+  std::size_t group_contact_count(Group g) const;
+  // mean |net force| over free particles, for the unbalanced-force criterion.
+  double mean_free_net_force() const;
+
   const Particles& particles() const { return particles_; }
+  const std::vector<std::uint8_t>& groups() const { return group_; }
   const Box& box() const { return box_; }
   const ContactParams& contact() const { return contact_; }
   const EnergyLedger& ledger() const { return ledger_; }
@@ -55,9 +107,16 @@ class System {
   void drift();
   void update_ledger(bool initial);
   void check_finite() const;
+  void apply_local_damping();
+  void index_groups();
+  void select_kernel();
+  double platen_power_sum() const;  // sum over platen particles of f . v
 
   Box box_;
   Particles particles_;
+  std::vector<std::uint8_t> group_;
+  std::vector<std::uint32_t> members_[3];  // particle indices per Group
+  double local_damping_ = 0;
   ContactParams contact_;
   SystemConfig config_;
   NeighborList neighbors_;

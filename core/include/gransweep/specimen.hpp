@@ -1,0 +1,61 @@
+// Simple-shear specimens (DESIGN section 7): a seeded random loose packing of the
+// scene's size fractions, consolidated to the target normal stress, with its bottom-most
+// and top-most layers turned into the rigid platens.
+//
+// Preparation, in three stages:
+//  1. random sequential addition in a fully periodic box at preparation.initial_fraction;
+//  2. consolidation in that periodic box: the height is rescaled affinely, servo-driven
+//     by the virial stress sigma_yy, with the preparation's own friction and local
+//     damping, so the specimen is uniform (no wall layering);
+//  3. the cut: particles within one cutoff (2 r_max + skin) of the periodic y face
+//     become the bottom (fixed) and top (servo-controlled) platens, the y axis becomes
+//     open, and the layer settles under the top-platen servo until the equilibrium
+//     criteria hold: |sigma_n - target| / target, the unbalanced-force ratio (mean
+//     |net force| / mean contact force) and kinetic / stored energy, all below the
+//     preparation's tolerances.
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "gransweep/scene.hpp"
+#include "gransweep/system.hpp"
+#include "gransweep/system_state.hpp"
+
+namespace gransweep {
+
+struct PreparedSpecimen {
+  SystemState state;    // consolidated, with platen groups, y open
+  nlohmann::json info;  // particles, solid fraction, height, steps, criteria reached
+};
+
+// Counts and box of the scaled specimen.
+std::vector<SizeFraction> scaled_fractions(const SpecimenSpec& spec);
+Vec3 scaled_box_m(const SpecimenSpec& spec);
+
+// The contact parameters preparation uses: the scene's, with the preparation friction.
+ContactParams preparation_contact(const Scene& scene);
+
+// Particles of the scene's size fractions (radius, mass, inertia scaled as the scene
+// says) at random non-overlapping positions in a periodic box at initial_fraction.
+std::pair<Box, Particles> random_loose_packing(const Scene& scene);
+
+using PhaseProgress = std::function<void(const std::string& phase, double fraction)>;
+
+// Runs stages 1-3. Throws std::runtime_error if the criteria are not met in max_steps.
+PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProgress& progress);
+
+// Shared with the shear phase: the platen servo velocity that drives the measured normal
+// stress towards the target.
+struct PlatenServo {
+  double target_stress;  // Pa, compression positive
+  double area;           // m^2
+  double gain_per_step;  // fraction of the stress error corrected per step
+  double stiffness;      // K_n, N/m
+  double max_speed;      // m/s
+  double velocity(double measured_stress, std::size_t platen_contacts, double dt) const;
+};
+PlatenServo make_servo(const Scene& scene, const Box& box, const Particles& particles, double dt);
+
+}  // namespace gransweep

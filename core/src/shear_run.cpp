@@ -1,0 +1,395 @@
+#include "gransweep/shear_run.hpp"
+
+#include <omp.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "gransweep/errors.hpp"
+#include "gransweep/free_run.hpp"
+#include "gransweep/h5_io.hpp"
+#include "gransweep/shear_series.hpp"
+#include "gransweep/specimen.hpp"
+#include "gransweep/summary.hpp"
+#include "gransweep/system.hpp"
+
+namespace gransweep {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// The run driver's state between steps: all doubles, so a checkpoint keeps them exactly.
+struct Driver {
+  double step = 0;       // shear steps done
+  double h0 = 0;         // platen separation at the start of shear (m)
+  double u = 0;          // top platen x displacement (m)
+  double y_disp = 0;     // top platen y displacement since the start of shear (m)
+  double travelled = 0;  // path length of the platen in x (m)
+  double snapshot = 0;   // snapshots written
+  double platen_contacts = 0;
+  // The open sampling interval.
+  double n = 0, sum_tau = 0, sum_tau_eff = 0, sum_sigma = 0;
+  double start_travelled = 0, start_h = 0, start_dissipated = 0, start_energy = 0;
+
+  static constexpr int kFields = 16;
+  std::vector<double> to_array() const {
+    return {step,
+            h0,
+            u,
+            y_disp,
+            travelled,
+            snapshot,
+            platen_contacts,
+            n,
+            sum_tau,
+            sum_tau_eff,
+            sum_sigma,
+            start_travelled,
+            start_h,
+            start_dissipated,
+            start_energy,
+            0.0};
+  }
+  static Driver from_array(const std::vector<double>& a) {
+    if (a.size() != kFields)
+      throw std::runtime_error("checkpoint: driver state has the wrong size");
+    Driver d;
+    double* f[] = {&d.step,
+                   &d.h0,
+                   &d.u,
+                   &d.y_disp,
+                   &d.travelled,
+                   &d.snapshot,
+                   &d.platen_contacts,
+                   &d.n,
+                   &d.sum_tau,
+                   &d.sum_tau_eff,
+                   &d.sum_sigma,
+                   &d.start_travelled,
+                   &d.start_h,
+                   &d.start_dissipated,
+                   &d.start_energy};
+    for (int k = 0; k < kFields - 1; ++k) *f[k] = a[k];
+    return d;
+  }
+};
+
+double dissipated_total(const EnergyLedger& l) {
+  return l.dissipated().total() + l.damped();
+}
+double held_energy(const EnergyLedger& l) {
+  return l.stored.total() + l.kinetic();
+}
+
+// Smallest-particle probe for the stable step, before the specimen exists.
+Particles smallest_particle(const Scene& scene, const ContactParams&) {
+  double r = 1e9;
+  for (const auto& f : scene.specimen.fractions) r = std::min(r, f.radius_um * 1e-6);
+  Particles p;
+  p.add(Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), r, scene.density,
+        scene.numerics.rotational_inertia_scale);
+  return p;
+}
+
+double preparation_dt(const Scene& scene, double shear_dt, const Particles& probe) {
+  const StableStep s = estimate_stable_step(preparation_contact(scene), probe);
+  return std::min(shear_dt, scene.time.dt_safety * s.dt);
+}
+
+class ShearDriver {
+ public:
+  ShearDriver(const Scene& scene, const std::string& dir, double dt, System& sys, Driver d,
+              ShearSeries series)
+      : scene_(scene), dir_(dir), dt_(dt), sys_(sys), d_(d), series_(std::move(series)) {
+    const Box& box = sys_.box();
+    area_ = box.size[0] * box.size[2];
+    servo_ = make_servo(scene, box, sys_.particles(), dt);
+    const Loading& L = scene.loading;
+    amplitude_ = L.strain_amplitude * d_.h0;
+    total_travel_ = (L.mode == "cyclic" ? 4.0 * amplitude_ * L.cycles : L.max_strain * d_.h0);
+    total_steps_ = std::ceil(total_travel_ / (L.shear_velocity * dt) - 1e-9);
+    double dsum = 0;
+    std::size_t nfree = 0;
+    for (std::size_t p = 0; p < sys_.particles().size(); ++p) {
+      if (sys_.groups()[p] != 0) continue;
+      dsum += 2.0 * sys_.particles().r[p];
+      ++nfree;
+    }
+    mean_diameter_ = dsum / static_cast<double>(nfree);
+    free_particles_ = nfree;
+  }
+
+  double total_steps() const { return total_steps_; }
+  const Driver& driver() const { return d_; }
+  const ShearSeries& series() const { return series_; }
+
+  // Advances one step; returns false when the loading is complete.
+  bool advance() {
+    if (d_.step >= total_steps_) return false;
+    const double v_s = scene_.loading.shear_velocity;
+    const double next = std::min(total_travel_, (d_.step + 1) * v_s * dt_);
+    const double vx = (target_u(next) - d_.u) / dt_;
+    const double sigma_now = sys_.group_force(Group::kTopPlaten)[1] / area_;
+    const double vy = servo_.velocity(sigma_now, static_cast<std::size_t>(d_.platen_contacts), dt_);
+    sys_.set_group_velocity(Group::kTopPlaten, Vec3(vx, vy, 0));
+    sys_.set_group_velocity(Group::kBottomPlaten, Vec3::Zero());
+    sys_.step();
+    d_.u += vx * dt_;
+    d_.y_disp += vy * dt_;
+    d_.travelled = next;
+    d_.step += 1;
+    const Vec3 f = sys_.group_force(Group::kTopPlaten);
+    const double tau = -f[0] / area_, sigma = f[1] / area_;
+    d_.n += 1;
+    d_.sum_tau += tau;
+    d_.sum_tau_eff += vx >= 0 ? tau : -tau;
+    d_.sum_sigma += sigma;
+    if (std::fmod(d_.step, 100.0) == 1.0)
+      d_.platen_contacts = static_cast<double>(sys_.group_contact_count(Group::kTopPlaten));
+    if (d_.travelled >= next_boundary() * (1 - 1e-12) || d_.step >= total_steps_) record_sample();
+    const auto& snaps = scene_.output.snapshots_at_strain;
+    while (d_.snapshot < snaps.size() &&
+           d_.travelled >= snaps[static_cast<std::size_t>(d_.snapshot)] * d_.h0 * (1 - 1e-12))
+      write_snapshot();
+    return true;
+  }
+
+  void write_snapshot_collection() const {
+    std::vector<std::pair<double, std::string>> entries;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(d_.snapshot); ++k)
+      entries.emplace_back(scene_.output.snapshots_at_strain[k], dir_ + "/" + snapshot_name(k));
+    if (!entries.empty()) gransweep::write_snapshot_collection(dir_ + "/snapshots.xmf", entries);
+  }
+
+  double height() const { return d_.h0 + d_.y_disp; }
+  double mean_diameter() const { return mean_diameter_; }
+  std::size_t free_particles() const { return free_particles_; }
+  double amplitude() const { return amplitude_; }
+
+ private:
+  double target_u(double s) const {
+    if (scene_.loading.mode != "cyclic") return s;
+    const double a = amplitude_, phase = std::fmod(s, 4.0 * a);
+    if (phase < a) return phase;
+    if (phase < 3.0 * a) return 2.0 * a - phase;
+    return phase - 4.0 * a;
+  }
+
+  // Sample boundaries: every every_strain of travel, and every cycle end.
+  double next_boundary() const {
+    const double every = scene_.output.every_strain * d_.h0;
+    double b = (std::floor(d_.start_travelled / every + 1e-9) + 1.0) * every;
+    if (scene_.loading.mode == "cyclic") {
+      const double cycle = 4.0 * amplitude_;
+      b = std::min(b, (std::floor(d_.start_travelled / cycle + 1e-9) + 1.0) * cycle);
+    }
+    return std::min(b, total_travel_);
+  }
+
+  void record_sample() {
+    const EnergyLedger& L = sys_.ledger();
+    const double h = height(), du = d_.travelled - d_.start_travelled;
+    const double sigma = d_.sum_sigma / d_.n, tau = d_.sum_tau / d_.n;
+    const double norm = sigma * area_ * du;
+    const ContactCounts c = sys_.contact_counts();
+    const std::size_t touching = c.free_free + c.free_platen;
+    ShearSample s;
+    s.step = d_.step;
+    s.time = d_.step * dt_;
+    s.strain = d_.u / d_.h0;
+    s.travelled_strain = d_.travelled / d_.h0;
+    s.height = h;
+    s.tau = tau;
+    s.sigma_n = sigma;
+    s.mu_s = tau / sigma;
+    s.mu_s_eff = d_.sum_tau_eff / d_.n / sigma;
+    s.mu_e = (dissipated_total(L) - d_.start_dissipated) / norm;
+    s.mu_stored = (held_energy(L) - d_.start_energy) / norm;
+    s.mu_d = -(h - d_.start_h) / du;
+    s.ledger = L;
+    s.coordination = (2.0 * c.free_free + c.free_platen) / static_cast<double>(free_particles_);
+    s.sliding_fraction = touching > 0 ? static_cast<double>(c.sliding) / touching : 0.0;
+    s.inertial_number =
+        scene_.loading.shear_velocity / h * mean_diameter_ * std::sqrt(scene_.density / sigma);
+    series_.append(s);
+    d_.n = d_.sum_tau = d_.sum_tau_eff = d_.sum_sigma = 0;
+    d_.start_travelled = d_.travelled;
+    d_.start_h = h;
+    d_.start_dissipated = dissipated_total(L);
+    d_.start_energy = held_energy(L);
+  }
+
+  std::string snapshot_name(std::size_t k) const {
+    std::string digits = std::to_string(k);
+    if (digits.size() < 3) digits.insert(0, 3 - digits.size(), '0');
+    return "snapshot_" + digits + ".h5";
+  }
+
+  void write_snapshot() {
+    const auto k = static_cast<std::size_t>(d_.snapshot);
+    const Particles& P = sys_.particles();
+    Snapshot snap;
+    snap.strain = d_.u / d_.h0;
+    snap.time = d_.step * dt_;
+    snap.step = static_cast<std::uint64_t>(d_.step);
+    snap.x = P.x;
+    snap.v = P.v;
+    snap.w = P.w;
+    snap.r = P.r;
+    snap.group = sys_.groups();
+    for (const Eigen::Matrix3d& m : sys_.particle_stresses()) {
+      std::array<double, 9> a;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) a[3 * i + j] = m(i, j);
+      snap.stress.push_back(a);
+      // Compression positive, as everywhere in the friction measures.
+      const Eigen::Matrix3d sym = -0.5 * (m + m.transpose());
+      snap.sigma_max.push_back(
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(sym, Eigen::EigenvaluesOnly)
+              .eigenvalues()
+              .maxCoeff());
+    }
+    gransweep::write_snapshot(dir_ + "/" + snapshot_name(k), snap);
+    d_.snapshot += 1;
+  }
+
+  const Scene& scene_;
+  std::string dir_;
+  double dt_;
+  System& sys_;
+  Driver d_;
+  ShearSeries series_;
+  PlatenServo servo_;
+  double area_ = 0, amplitude_ = 0, total_travel_ = 0, total_steps_ = 0, mean_diameter_ = 0;
+  std::size_t free_particles_ = 0;
+};
+
+void write_checkpoint_file(const std::string& dir, const System& sys, const ShearDriver& drv) {
+  std::map<std::string, std::vector<double>> arrays = drv.series().to_arrays();
+  arrays["driver"] = drv.driver().to_array();
+  write_checkpoint(dir + "/checkpoint.h5", sys.export_state(),
+                   {{"format", "gransweep-shear-checkpoint"}, {"step", drv.driver().step}}, arrays);
+}
+
+}  // namespace
+
+nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool resume,
+                               const RunProgress& progress) {
+  fs::create_directories(dir);
+  const Particles probe = smallest_particle(scene, scene.contact);
+  const TimeStep ts = resolve_time_step(scene, probe);
+  const double dt = ts.dt;
+  const double r_min = probe.r[0];
+  const SystemConfig config{dt, scene.numerics.skin * r_min, scene.numerics.max_overlap};
+  const std::string checkpoint_path = dir + "/checkpoint.h5";
+
+  std::optional<System> sys;
+  Driver driver;
+  ShearSeries series;
+  nlohmann::json specimen_info;
+  if (resume && fs::exists(checkpoint_path)) {
+    Checkpoint cp = read_checkpoint(checkpoint_path);
+    driver = Driver::from_array(cp.arrays.at("driver"));
+    series = ShearSeries::from_arrays(cp.arrays);
+    sys.emplace(std::move(cp.state), scene.contact, config);
+    specimen_info = read_specimen(dir + "/specimen.h5").meta;
+  } else {
+    SystemState state;
+    if (!scene.specimen.file.empty()) {
+      Specimen sp = read_specimen(scene.specimen.file);
+      state = std::move(sp.state);
+      specimen_info = sp.meta;
+      write_specimen(dir + "/specimen.h5", state, specimen_info);
+    } else {
+      auto prep_progress = [&](const std::string& phase, double f) {
+        if (progress) progress(phase, f, 0.0);
+      };
+      PreparedSpecimen prepared =
+          prepare_specimen(scene, preparation_dt(scene, dt, probe), prep_progress);
+      state = std::move(prepared.state);
+      specimen_info = prepared.info;
+      write_specimen(dir + "/specimen.h5", state, specimen_info);
+    }
+    // Shear phase: the scene's own contact law, no preparation effects.
+    sys.emplace(std::move(state), scene.contact, config);
+    sys->restart_phase();
+    double top = 0, bottom = 0;
+    const auto& P = sys->particles();
+    for (auto p : sys->group_members(Group::kTopPlaten)) top += P.x[p][1];
+    for (auto p : sys->group_members(Group::kBottomPlaten)) bottom += P.x[p][1];
+    driver.h0 = top / sys->group_members(Group::kTopPlaten).size() -
+                bottom / sys->group_members(Group::kBottomPlaten).size();
+    driver.start_h = driver.h0;
+    driver.start_dissipated = dissipated_total(sys->ledger());
+    driver.start_energy = held_energy(sys->ledger());
+  }
+
+  ShearDriver drv(scene, dir, dt, *sys, driver, std::move(series));
+  const auto start = Clock::now();
+  auto last_checkpoint = start;
+  const double start_step = drv.driver().step;
+  const std::uint64_t every_steps = scene.output.checkpoint_every_steps;
+  const double every_seconds = 60.0 * scene.output.checkpoint_every_minutes;
+  const double report_every = std::max(1.0, std::floor(drv.total_steps() / 200));
+  while (drv.advance()) {
+    const double step = drv.driver().step;
+    const bool by_steps =
+        every_steps > 0 && std::fmod(step, static_cast<double>(every_steps)) == 0.0;
+    const bool by_time =
+        every_seconds > 0 &&
+        std::chrono::duration<double>(Clock::now() - last_checkpoint).count() > every_seconds;
+    if ((by_steps || by_time) && step < drv.total_steps()) {
+      write_checkpoint_file(dir, *sys, drv);
+      last_checkpoint = Clock::now();
+    }
+    if (progress && std::fmod(step, report_every) == 0.0) {
+      const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+      progress("shear", step / drv.total_steps(), (step - start_step) / std::max(elapsed, 1e-9));
+    }
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  drv.write_snapshot_collection();
+
+  const ShearSeries& out = drv.series();
+  write_series(dir + "/series.h5", out.columns(),
+               {{"scene_kind", "simple_shear"},
+                {"normal_stress_target_pa", scene.loading.normal_stress_kpa * 1e3},
+                {"h0_m", drv.driver().h0},
+                {"area_m2", sys->box().size[0] * sys->box().size[2]},
+                {"dt_s", dt},
+                {"code_version", GRANSWEEP_VERSION}});
+
+  nlohmann::json summary = out.statistics(scene, drv.driver().h0, drv.amplitude());
+  summary["kind"] = "simple_shear";
+  summary["particles"] = sys->particles().size();
+  summary["free_particles"] = drv.free_particles();
+  summary["steps"] = static_cast<std::uint64_t>(drv.driver().step);
+  summary["dt"] = dt;
+  summary["time"] = drv.driver().step * dt;
+  summary["time_step"] = time_step_json(dt, ts.stable);
+  summary["energy"] = energy_json(sys->ledger());
+  summary["energy_balance_error"] = sys->ledger().balance_error();
+  summary["h0"] = drv.driver().h0;
+  summary["mean_diameter"] = drv.mean_diameter();
+  summary["specimen"] = specimen_info;
+  summary["contacts"] = sys->touching_count();
+  summary["neighbor_builds"] = sys->neighbors().builds();
+  summary["threads"] = omp_get_max_threads();
+  summary["wall_seconds"] = wall;
+  summary["particle_steps_per_second"] =
+      wall > 0
+          ? (drv.driver().step - start_step) * static_cast<double>(sys->particles().size()) / wall
+          : 0.0;
+  summary["provenance"] = provenance_json();
+  if (scene.output.final_state) summary["final_particles"] = particle_state_json(sys->particles());
+  write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
+  fs::remove(checkpoint_path);
+  return summary;
+}
+
+}  // namespace gransweep

@@ -1,0 +1,214 @@
+#include "gransweep/shear_series.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "gransweep/window_stats.hpp"
+
+namespace gransweep {
+namespace {
+
+struct ColumnDoc {
+  const char* name;
+  const char* unit;
+  const char* description;
+};
+
+// The series.h5 layout: one dataset per entry, in this order.
+const ColumnDoc kColumns[] = {
+    {"step", "1", "shear steps at the end of the interval"},
+    {"time", "s", "shear time at the end of the interval"},
+    {"strain", "1", "shear strain u / h0 of the top platen (signed)"},
+    {"travelled_strain", "1", "path length of the top platen / h0"},
+    {"height", "m", "platen separation h"},
+    {"tau", "Pa", "shear stress -F_x / A on the top platen, averaged over the interval"},
+    {"sigma_n", "Pa", "normal stress F_y / A on the top platen (compression positive), averaged"},
+    {"mu_s", "1", "slip friction tau / sigma_n"},
+    {"mu_s_eff", "1", "tau sign(du) / sigma_n (equals mu_s in monotonic loading)"},
+    {"mu_e", "1", "energy friction: (dissipated + damped) increment / (sigma_n A |du|)"},
+    {"mu_stored", "1", "(stored + kinetic) increment / (sigma_n A |du|)"},
+    {"mu_d", "1", "dilatancy -dh / |du| (negative while dilating)"},
+    {"work_in", "J", "boundary work, cumulative"},
+    {"kinetic", "J", "kinetic energy of the free particles"},
+    {"stored_normal", "J", "stored normal spring energy"},
+    {"stored_tangential", "J", "stored tangential spring energy"},
+    {"stored_rolling", "J", "stored rolling spring energy"},
+    {"stored_twisting", "J", "stored twisting spring energy"},
+    {"dissipated_normal", "J", "dissipated by the normal hysteresis, cumulative"},
+    {"dissipated_tangential", "J", "dissipated by sliding, cumulative"},
+    {"dissipated_rolling", "J", "dissipated by rolling, cumulative"},
+    {"dissipated_twisting", "J", "dissipated by twisting, cumulative"},
+    {"damped_normal", "J", "taken by the normal damper, cumulative"},
+    {"damped_tangential", "J", "taken by the tangential damper, cumulative"},
+    {"residual", "J", "energy balance residual"},
+    {"coordination", "1", "contacts per free particle (a platen contact counts once)"},
+    {"sliding_fraction", "1", "fraction of contacts at their Coulomb limit"},
+    {"inertial_number", "1", "I = (v_s / h) d_mean sqrt(rho / sigma_n)"},
+};
+
+double mean_of(const std::vector<double>& v, std::size_t lo, std::size_t hi) {
+  double s = 0;
+  for (std::size_t i = lo; i < hi; ++i) s += v[i];
+  return hi > lo ? s / static_cast<double>(hi - lo) : 0.0;
+}
+
+}  // namespace
+
+void ShearSeries::append(const ShearSample& s) {
+  const EnergyLedger& L = s.ledger;
+  const ModeEnergies D = L.dissipated();
+  const double values[] = {s.step,
+                           s.time,
+                           s.strain,
+                           s.travelled_strain,
+                           s.height,
+                           s.tau,
+                           s.sigma_n,
+                           s.mu_s,
+                           s.mu_s_eff,
+                           s.mu_e,
+                           s.mu_stored,
+                           s.mu_d,
+                           L.work_in,
+                           L.kinetic(),
+                           L.stored.normal,
+                           L.stored.tangential,
+                           L.stored.rolling,
+                           L.stored.twisting,
+                           D.normal,
+                           D.tangential,
+                           D.rolling,
+                           D.twisting,
+                           L.damped_normal,
+                           L.damped_tangential,
+                           L.residual(),
+                           s.coordination,
+                           s.sliding_fraction,
+                           s.inertial_number};
+  static_assert(std::size(values) == std::size(kColumns));
+  for (std::size_t k = 0; k < std::size(kColumns); ++k)
+    data_[kColumns[k].name].push_back(values[k]);
+}
+
+std::vector<SeriesColumn> ShearSeries::columns() const {
+  std::vector<SeriesColumn> out;
+  for (const auto& c : kColumns) {
+    auto it = data_.find(c.name);
+    out.push_back(
+        {c.name, c.unit, c.description, it == data_.end() ? std::vector<double>{} : it->second});
+  }
+  return out;
+}
+
+ShearSeries ShearSeries::from_arrays(const std::map<std::string, std::vector<double>>& arrays) {
+  ShearSeries s;
+  for (const auto& c : kColumns) {
+    auto it = arrays.find(c.name);
+    if (it != arrays.end()) s.data_[c.name] = it->second;
+  }
+  return s;
+}
+
+nlohmann::json ShearSeries::statistics(const Scene& scene, double h0, double amplitude) const {
+  nlohmann::json out;
+  const std::size_t n = size();
+  if (n == 0) return out;
+  const auto& travelled = data_.at("travelled_strain");
+  const bool cyclic = scene.loading.mode == "cyclic";
+  const double cycle = 4.0 * amplitude / h0;  // strain path per cycle
+
+  // Window: samples whose interval starts at or after the window start.
+  const double from = cyclic ? (scene.loading.cycles > 1 ? cycle : 0.0) : scene.loading.steady_from;
+  std::size_t lo = 0;
+  while (lo < n && (lo == 0 ? 0.0 : travelled[lo - 1]) < from * (1 - 1e-9)) ++lo;
+  if (lo >= n) lo = n - 1;
+  const std::size_t hi = n;
+  auto window = [&](const char* name) {
+    const auto& v = data_.at(name);
+    return std::vector<double>(v.begin() + static_cast<long>(lo),
+                               v.begin() + static_cast<long>(hi));
+  };
+  auto add_stats = [&](const char* key, const std::vector<double>& values) {
+    const WindowStats s = window_stats(values);
+    out[std::string(key) + "_mean"] = s.mean;
+    out[std::string(key) + "_std"] = s.std;
+    out[std::string(key) + "_sem"] = s.sem;
+  };
+  add_stats("mu_s", window(cyclic ? "mu_s_eff" : "mu_s"));
+  add_stats("mu_e", window("mu_e"));
+  add_stats("mu_d", window("mu_d"));
+  add_stats("mu_stored", window("mu_stored"));
+  {
+    const auto me = window("mu_e"), ms = window("mu_stored"), mu = window("mu_s_eff"),
+               md = window("mu_d");
+    std::vector<double> gap(me.size());
+    for (std::size_t k = 0; k < me.size(); ++k) gap[k] = me[k] + ms[k] - (mu[k] + md[k]);
+    out["mu_consistency"] = window_stats(gap).mean;
+  }
+  const double target = scene.loading.normal_stress_kpa * 1e3;
+  const auto sigma = window("sigma_n");
+  const WindowStats ss = window_stats(sigma);
+  out["sigma_n_mean"] = ss.mean;
+  out["sigma_n_rel_error"] = ss.mean / target - 1.0;
+  double worst = 0;
+  for (double s : sigma) worst = std::max(worst, std::abs(s / target - 1.0));
+  out["sigma_n_max_rel_deviation"] = worst;
+  out["inertial_number"] = window_stats(window("inertial_number")).mean;
+  out["coordination"] = window_stats(window("coordination")).mean;
+  out["sliding_fraction"] = window_stats(window("sliding_fraction")).mean;
+  out["steady_window"] = {lo == 0 ? 0.0 : travelled[lo - 1], travelled[hi - 1]};
+  out["steady_samples"] = hi - lo;
+
+  // Energy split over the window: dissipated + damped per mode, over the total.
+  auto increment = [&](const char* name) {
+    const auto& v = data_.at(name);
+    return v[hi - 1] - (lo == 0 ? 0.0 : v[lo - 1]);
+  };
+  const double dn = increment("dissipated_normal") + increment("damped_normal");
+  const double dt_ = increment("dissipated_tangential") + increment("damped_tangential");
+  const double dr = increment("dissipated_rolling"), dtw = increment("dissipated_twisting");
+  const double damped = increment("damped_normal") + increment("damped_tangential");
+  const double total = dn + dt_ + dr + dtw;
+  out["energy_fraction"] = {{"normal", total > 0 ? dn / total : 0.0},
+                            {"tangential", total > 0 ? dt_ / total : 0.0},
+                            {"rolling", total > 0 ? dr / total : 0.0},
+                            {"twisting", total > 0 ? dtw / total : 0.0}};
+  out["damping_fraction"] = total > 0 ? damped / total : 0.0;
+
+  // Peak slip friction over the whole run.
+  const auto& mu = data_.at("mu_s_eff");
+  const auto peak = std::max_element(mu.begin(), mu.end()) - mu.begin();
+  out["mu_s_peak"] = mu[static_cast<std::size_t>(peak)];
+  out["mu_s_peak_strain"] = travelled[static_cast<std::size_t>(peak)];
+
+  // Regime, from the dilatancy rate against its noise.
+  const double mu_d = out["mu_d_mean"], sem = out["mu_d_sem"];
+  out["regime"] = mu_d < -2 * sem ? "dilating" : (mu_d > 2 * sem ? "compacting" : "critical");
+
+  if (cyclic) {
+    nlohmann::json cycles = nlohmann::json::array();
+    std::size_t first = 0;
+    for (int c = 0; c < scene.loading.cycles && first < n; ++c) {
+      std::size_t last = first;
+      while (last < n && travelled[last] <= (c + 1) * cycle * (1 + 1e-9)) ++last;
+      if (last == first) break;
+      double dissipated = 0;
+      for (const char* name : {"dissipated_normal", "dissipated_tangential", "dissipated_rolling",
+                               "dissipated_twisting", "damped_normal", "damped_tangential"}) {
+        const auto& v = data_.at(name);
+        dissipated += v[last - 1] - (first == 0 ? 0.0 : v[first - 1]);
+      }
+      cycles.push_back({{"cycle", c + 1},
+                        {"mu_s_abs_mean", mean_of(data_.at("mu_s_eff"), first, last)},
+                        {"mu_e_mean", mean_of(data_.at("mu_e"), first, last)},
+                        {"mu_d_mean", mean_of(data_.at("mu_d"), first, last)},
+                        {"dissipated", dissipated},
+                        {"residual", data_.at("residual")[last - 1]}});
+      first = last;
+    }
+    out["cycles"] = cycles;
+  }
+  return out;
+}
+
+}  // namespace gransweep

@@ -1,0 +1,228 @@
+#include "gransweep/specimen.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "gransweep/free_run.hpp"
+
+namespace gransweep {
+
+std::vector<SizeFraction> scaled_fractions(const SpecimenSpec& spec) {
+  std::vector<SizeFraction> out = spec.fractions;
+  for (auto& f : out) f.count = std::max(1, static_cast<int>(std::lround(f.count * spec.scale)));
+  return out;
+}
+
+Vec3 scaled_box_m(const SpecimenSpec& spec) {
+  return spec.box_mm * 1e-3 * std::cbrt(spec.scale);
+}
+
+ContactParams preparation_contact(const Scene& scene) {
+  ContactParams c = scene.contact;
+  c.mu_p = scene.specimen.preparation.mu_p;
+  c.mu_r = scene.specimen.preparation.mu_r;
+  c.mu_tw = scene.specimen.preparation.mu_r;
+  return c;
+}
+
+std::pair<Box, Particles> random_loose_packing(const Scene& scene) {
+  const SpecimenSpec& spec = scene.specimen;
+  std::vector<double> radii;
+  for (const auto& f : scaled_fractions(spec))
+    for (int k = 0; k < f.count; ++k) radii.push_back(f.radius_um * 1e-6);
+  std::sort(radii.rbegin(), radii.rend());  // largest first, so they find room
+  double solid = 0;
+  for (double r : radii) solid += 4.0 / 3.0 * M_PI * r * r * r;
+
+  const Vec3 target = scaled_box_m(spec);
+  Box box;
+  box.periodic = {true, true, true};
+  box.size = Vec3(target[0], solid / (spec.preparation.initial_fraction * target[0] * target[2]),
+                  target[2]);
+
+  // Random sequential addition on a cell grid of the largest diameter.
+  const double cell = 2.0 * radii.front();
+  std::array<int, 3> n;
+  for (int k = 0; k < 3; ++k) n[k] = std::max(1, static_cast<int>(box.size[k] / cell));
+  std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
+  auto cell_of = [&](const Vec3& x, int k) {
+    return std::clamp(static_cast<int>(x[k] / box.size[k] * n[k]), 0, n[k] - 1);
+  };
+  std::mt19937_64 rng(spec.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Particles p;
+  for (double r : radii) {
+    for (int attempt = 0;; ++attempt) {
+      if (attempt > 1000000)
+        throw std::runtime_error(
+            "specimen: random packing too dense; lower preparation.initial_fraction");
+      const Vec3 x(unit(rng) * box.size[0], unit(rng) * box.size[1], unit(rng) * box.size[2]);
+      const int cx = cell_of(x, 0), cy = cell_of(x, 1), cz = cell_of(x, 2);
+      bool free = true;
+      for (int dz = -1; dz <= 1 && free; ++dz)
+        for (int dy = -1; dy <= 1 && free; ++dy)
+          for (int dx = -1; dx <= 1 && free; ++dx) {
+            const int a = (cx + dx + n[0]) % n[0], b = (cy + dy + n[1]) % n[1],
+                      c = (cz + dz + n[2]) % n[2];
+            for (const std::uint32_t q :
+                 cells[(static_cast<std::size_t>(c) * n[1] + b) * n[0] + a]) {
+              if (box.min_image(x - p.x[q]).squaredNorm() < std::pow(r + p.r[q], 2)) {
+                free = false;
+                break;
+              }
+            }
+          }
+      if (!free) continue;
+      cells[(static_cast<std::size_t>(cz) * n[1] + cy) * n[0] + cx].push_back(
+          static_cast<std::uint32_t>(p.size()));
+      p.add(x, Vec3::Zero(), Vec3::Zero(), r, scene.density,
+            scene.numerics.rotational_inertia_scale);
+      break;
+    }
+  }
+  return {box, p};
+}
+
+double PlatenServo::velocity(double measured_stress, std::size_t platen_contacts, double dt) const {
+  // v dt K_n N_c / A is the stress change one step of platen motion makes on its own
+  // contacts; correct the fraction gain_per_step of the error each step. Compression
+  // positive: too much stress lifts the platen.
+  const double contacts = static_cast<double>(std::max<std::size_t>(platen_contacts, 1));
+  const double v =
+      gain_per_step * (measured_stress - target_stress) * area / (stiffness * contacts * dt);
+  return std::clamp(v, -max_speed, max_speed);
+}
+
+PlatenServo make_servo(const Scene& scene, const Box& box, const Particles& particles, double dt) {
+  (void)particles;
+  (void)dt;
+  PlatenServo s;
+  s.target_stress = scene.loading.normal_stress_kpa * 1e3;
+  s.area = box.size[0] * box.size[2];
+  s.gain_per_step = scene.numerics.servo_gain;
+  s.stiffness = scene.contact.kn;
+  s.max_speed = std::max(1.0, 10.0 * scene.loading.shear_velocity);
+  return s;
+}
+
+namespace {
+
+struct Criteria {
+  double stress_error, unbalanced, kinetic_ratio;
+  bool met(const Preparation& p) const {
+    return std::abs(stress_error) < p.stress_tolerance && unbalanced < p.unbalanced_force_ratio &&
+           kinetic_ratio < p.kinetic_ratio;
+  }
+};
+
+Criteria measure(const System& s, double stress, double target) {
+  const ContactCounts counts = s.contact_counts();
+  const double stored = s.ledger().stored.total();
+  return {(stress - target) / target,
+          counts.mean_force > 0 ? s.mean_free_net_force() / counts.mean_force : 1.0,
+          stored > 0 ? s.ledger().kinetic() / stored : 1.0};
+}
+
+std::string describe(const Criteria& c) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "stress error %.3g, unbalanced-force ratio %.3g, kinetic/stored %.3g",
+                c.stress_error, c.unbalanced, c.kinetic_ratio);
+  return buf;
+}
+
+}  // namespace
+
+PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProgress& progress) {
+  const Preparation& prep = scene.specimen.preparation;
+  const double target = scene.loading.normal_stress_kpa * 1e3;
+  auto [box, particles] = random_loose_packing(scene);
+  const double r_min = *std::min_element(particles.r.begin(), particles.r.end());
+  const double r_max = *std::max_element(particles.r.begin(), particles.r.end());
+  const SystemConfig config{dt, scene.numerics.skin * r_min, scene.numerics.max_overlap};
+  System sys(box, std::move(particles), preparation_contact(scene), config);
+  sys.set_local_damping(prep.local_damping);
+  const std::uint64_t check_every = 100;
+  // The layer settles under its real boundary for at least this long, even when the
+  // periodic consolidation already left it in equilibrium.
+  const std::uint64_t kMinSettleSteps = 1000;
+
+  // Stage 2: periodic consolidation with an affine height servo on sigma_yy.
+  std::uint64_t steps = 0;
+  Criteria c{-1, 1, 1};
+  for (; steps < prep.max_steps; ++steps) {
+    const double sigma_yy = sys.contact_virial()(1, 1) / sys.box().volume();
+    const double error = (sigma_yy - target) / target;
+    // Full speed while loose, proportional near the target (compression positive).
+    const double rate = prep.max_compression_rate * std::clamp(-error, -1.0, 1.0);
+    sys.scale_axis(1, 1.0 - rate * dt);
+    sys.step();
+    if (steps % check_every == 0) {
+      c = measure(sys, sigma_yy, target);
+      if (progress)
+        progress("consolidate", std::min(0.99, 1.0 - std::min(1.0, std::abs(c.stress_error))));
+      if (c.met(prep)) break;
+    }
+  }
+  if (!c.met(prep))
+    throw std::runtime_error(
+        "specimen preparation: periodic consolidation did not reach equilibrium in " +
+        std::to_string(prep.max_steps) + " steps (" + describe(c) + ")");
+  const std::uint64_t consolidation_steps = steps;
+
+  // Stage 3: cut the platens and settle under the top-platen servo.
+  const double cut = 2.0 * r_max + config.skin_length;
+  const double height = sys.box().size[1];
+  std::vector<std::uint8_t> group(sys.particles().size(), 0);
+  for (std::size_t p = 0; p < group.size(); ++p) {
+    const double y = sys.particles().x[p][1];
+    if (y < cut) group[p] = static_cast<std::uint8_t>(Group::kBottomPlaten);
+    if (y > height - cut) group[p] = static_cast<std::uint8_t>(Group::kTopPlaten);
+  }
+  sys.open_axis_with_platens(1, group);
+  const PlatenServo servo = make_servo(scene, sys.box(), sys.particles(), dt);
+  std::size_t platen_contacts = 0;
+  for (steps = 0; steps < prep.max_steps; ++steps) {
+    const double sigma = sys.group_force(Group::kTopPlaten)[1] / servo.area;
+    sys.set_group_velocity(Group::kTopPlaten,
+                           Vec3(0, servo.velocity(sigma, platen_contacts, dt), 0));
+    sys.set_group_velocity(Group::kBottomPlaten, Vec3::Zero());
+    sys.step();
+    if (steps % check_every == 0) {
+      platen_contacts = sys.group_contact_count(Group::kTopPlaten);
+      c = measure(sys, sys.group_force(Group::kTopPlaten)[1] / servo.area, target);
+      if (progress)
+        progress("settle", std::min(0.99, 1.0 - std::min(1.0, std::abs(c.stress_error))));
+      if (steps >= kMinSettleSteps && c.met(prep)) break;
+    }
+  }
+  if (!c.met(prep))
+    throw std::runtime_error(
+        "specimen preparation: settling under the platen did not reach equilibrium in " +
+        std::to_string(prep.max_steps) + " steps (" + describe(c) + ")");
+
+  // Bring everything to rest: the shear phase starts from a static specimen.
+  SystemState state = sys.export_state();
+  for (auto& v : state.particles.v) v.setZero();
+  for (auto& w : state.particles.w) w.setZero();
+  double solid = 0;
+  for (std::size_t p = 0; p < group.size(); ++p)
+    solid += 4.0 / 3.0 * M_PI * std::pow(state.particles.r[p], 3);
+  nlohmann::json info = {
+      {"particles", group.size()},
+      {"platen_particles",
+       std::count_if(group.begin(), group.end(), [](auto g) { return g != 0; })},
+      {"box_x", state.box.size[0]},
+      {"box_z", state.box.size[2]},
+      {"consolidation_steps", consolidation_steps},
+      {"settle_steps", steps},
+      {"solid_fraction_periodic", solid / (height * state.box.size[0] * state.box.size[2])},
+      {"stress_error", c.stress_error},
+      {"unbalanced_force_ratio", c.unbalanced},
+      {"kinetic_ratio", c.kinetic_ratio}};
+  return {std::move(state), info};
+}
+
+}  // namespace gransweep

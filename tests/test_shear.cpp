@@ -1,0 +1,143 @@
+// Simple shear of a small specimen (scale 0.03, about 525 spheres): the ledger closes,
+// the friction measures obey their identity, the servo holds sigma_n, friction rises
+// with mu_p, cyclic runs report per-cycle statistics, and the output files hold what
+// the docs say. The specimen is prepared once and shared through its HDF5 file.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "gransweep/scene.hpp"
+#include "gransweep/shear_run.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json base_scene() {
+  return {{"kind", "simple_shear"},
+          {"specimen", {{"scale", 0.03}, {"seed", 3}}},
+          {"contact", {{"mu_p", 0.4}, {"mu_r", 0.4}}},
+          {"loading", {{"normal_stress_kpa", 700}, {"shear_velocity", 0.2}, {"max_strain", 0.25}}},
+          {"numerics", {{"rotational_inertia_scale", 100}}},
+          {"output", {{"every_strain", 0.005}}}};
+}
+
+fs::path work_dir() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("gransweep-shear-" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+nlohmann::json run(const std::string& name, const nlohmann::json& scene_json) {
+  const fs::path dir = work_dir() / name;
+  const gransweep::Scene scene = gransweep::load_scene_text(scene_json.dump(), work_dir().string());
+  return gransweep::run_shear_scene(scene, dir.string(), false);
+}
+
+// The specimen, prepared once (its preparation is itself under test here).
+const nlohmann::json& base_run() {
+  static const nlohmann::json summary = run("base", base_scene());
+  return summary;
+}
+
+nlohmann::json with_specimen(nlohmann::json scene) {
+  base_run();
+  scene["specimen"]["file"] = (work_dir() / "base" / "specimen.h5").string();
+  return scene;
+}
+
+TEST(SimpleShear, MonotonicRunClosesTheLedgerAndHoldsSigmaN) {
+  const nlohmann::json& s = base_run();
+  std::printf(
+      "particles %d steps %d mu_s %.3f mu_e %.3f mu_d %.3f mu_stored %.3f consistency %.2e "
+      "balance %.2e sigma_n error %.3f I %.2e\n",
+      s["particles"].get<int>(), s["steps"].get<int>(), s["mu_s_mean"].get<double>(),
+      s["mu_e_mean"].get<double>(), s["mu_d_mean"].get<double>(), s["mu_stored_mean"].get<double>(),
+      s["mu_consistency"].get<double>(), s["energy_balance_error"].get<double>(),
+      s["sigma_n_rel_error"].get<double>(), s["inertial_number"].get<double>());
+  EXPECT_LT(s["energy_balance_error"].get<double>(), 1e-3);
+  EXPECT_LT(std::abs(s["mu_consistency"].get<double>()), 0.01);
+  EXPECT_GT(s["mu_s_mean"].get<double>(), 0.2);
+  EXPECT_LT(s["mu_s_mean"].get<double>(), 0.9);
+  EXPECT_LT(std::abs(s["sigma_n_rel_error"].get<double>()), 0.05);
+  EXPECT_LT(s["sigma_n_max_rel_deviation"].get<double>(), 0.05);
+  EXPECT_LT(s["inertial_number"].get<double>(), 5e-3);
+  // mu_e + mu_stored = mu_s + mu_d, term by term from the means.
+  const double lhs = s["mu_e_mean"].get<double>() + s["mu_stored_mean"].get<double>();
+  const double rhs = s["mu_s_mean"].get<double>() + s["mu_d_mean"].get<double>();
+  EXPECT_NEAR(lhs, rhs, 0.01);
+  double fractions = 0;
+  for (const auto& [mode, f] : s["energy_fraction"].items()) fractions += f.get<double>();
+  EXPECT_NEAR(fractions, 1.0, 1e-9);
+}
+
+TEST(SimpleShear, FrictionlessParticlesGiveLowerSlipFriction) {
+  nlohmann::json scene = with_specimen(base_scene());
+  scene["contact"]["mu_p"] = 0.0;
+  const nlohmann::json s = run("mu0", scene);
+  const double mu0 = s["mu_s_mean"].get<double>(), mu4 = base_run()["mu_s_mean"].get<double>();
+  std::printf("mu_s at mu_p = 0: %.3f, at mu_p = 0.4: %.3f\n", mu0, mu4);
+  EXPECT_LT(mu0, mu4 - 0.1);
+  EXPECT_LT(s["energy_balance_error"].get<double>(), 1e-3);
+  EXPECT_NEAR(s["energy_fraction"]["tangential"].get<double>(), 0.0, 1e-12);
+}
+
+TEST(SimpleShear, ShearingTheSavedSpecimenReproducesTheRunBitwise) {
+  const nlohmann::json s = run("reuse", with_specimen(base_scene()));
+  for (const char* key : {"mu_s_mean", "mu_e_mean", "mu_d_mean", "energy_balance_error", "steps"})
+    EXPECT_EQ(s[key], base_run()[key]) << key;
+  EXPECT_EQ(s["energy"], base_run()["energy"]);
+}
+
+TEST(SimpleShear, CyclicRunReportsEachCycleWithABoundedLedger) {
+  nlohmann::json scene = with_specimen(base_scene());
+  scene["loading"] = {{"normal_stress_kpa", 700},
+                      {"shear_velocity", 0.2},
+                      {"mode", "cyclic"},
+                      {"strain_amplitude", 0.02},
+                      {"cycles", 3}};
+  const nlohmann::json s = run("cyclic", scene);
+  ASSERT_EQ(s["cycles"].size(), 3u);
+  for (const auto& c : s["cycles"]) {
+    EXPECT_GT(c["dissipated"].get<double>(), 0.0);
+    EXPECT_GT(c["mu_s_abs_mean"].get<double>(), 0.0);
+  }
+  EXPECT_LT(s["energy_balance_error"].get<double>(), 1e-3);
+  EXPECT_LT(std::abs(s["mu_consistency"].get<double>()), 0.01);
+  EXPECT_LT(std::abs(s["sigma_n_rel_error"].get<double>()), 0.05);
+}
+
+TEST(SimpleShear, SeriesAndSnapshotsOpenWithH5dump) {
+  nlohmann::json scene = with_specimen(base_scene());
+  scene["loading"]["max_strain"] = 0.02;
+  scene["loading"]["steady_from"] = 0.005;
+  scene["output"]["snapshots_at_strain"] = {0.0, 0.02};
+  run("files", scene);
+  const fs::path dir = work_dir() / "files";
+  const std::string dump = (dir / "dump.txt").string();
+  ASSERT_EQ(std::system(("h5dump -H " + (dir / "series.h5").string() + " > " + dump).c_str()), 0);
+  std::ifstream in(dump);
+  const std::string header((std::istreambuf_iterator<char>(in)), {});
+  for (const char* name : {"strain", "height", "tau", "sigma_n", "mu_s", "mu_e", "mu_d",
+                           "mu_stored", "work_in", "kinetic", "dissipated_tangential",
+                           "damped_normal", "coordination", "sliding_fraction", "inertial_number"})
+    EXPECT_NE(header.find("DATASET \"" + std::string(name) + "\""), std::string::npos) << name;
+  EXPECT_NE(header.find("ATTRIBUTE \"units\""), std::string::npos);
+  ASSERT_EQ(std::system(("h5dump -H " + (dir / "snapshot_001.h5").string() + " > " + dump).c_str()),
+            0);
+  std::ifstream in2(dump);
+  const std::string snap((std::istreambuf_iterator<char>(in2)), {});
+  for (const char* name : {"positions", "radius", "velocities", "stress", "sigma_max"})
+    EXPECT_NE(snap.find("DATASET \"" + std::string(name) + "\""), std::string::npos) << name;
+  EXPECT_TRUE(fs::exists(dir / "snapshot_001.xmf"));
+  EXPECT_TRUE(fs::exists(dir / "snapshots.xmf"));
+  EXPECT_FALSE(fs::exists(dir / "checkpoint.h5"));  // removed once the run completed
+}
+
+}  // namespace
