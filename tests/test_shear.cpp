@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "gransweep/json_schema.hpp"
 #include "gransweep/scene.hpp"
 #include "gransweep/shear_run.hpp"
 
@@ -75,6 +76,14 @@ TEST(SimpleShear, MonotonicRunClosesTheLedgerAndHoldsSigmaN) {
   double fractions = 0;
   for (const auto& [mode, f] : s["energy_fraction"].items()) fractions += f.get<double>();
   EXPECT_NEAR(fractions, 1.0, 1e-9);
+  // Every field is documented in the summary schema.
+  std::ifstream in(fs::path(GRANSWEEP_SOURCE_DIR) / "schemas/summary.schema.json");
+  const std::string schema((std::istreambuf_iterator<char>(in)), {});
+  const auto errors = gransweep::validate_against_schema(s, schema.c_str());
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  const nlohmann::json doc = nlohmann::json::parse(schema);
+  for (const auto& [key, value] : s.items())
+    EXPECT_TRUE(doc["properties"].contains(key)) << "summary field " << key << " is undocumented";
 }
 
 TEST(SimpleShear, FrictionlessParticlesGiveLowerSlipFriction) {

@@ -243,11 +243,11 @@ class ShearDriver {
     snap.r = P.r;
     snap.group = sys_.groups();
     for (const Eigen::Matrix3d& m : sys_.particle_stresses()) {
+      // Eq. 16 is tension positive; stored compression positive, like sigma_n.
       std::array<double, 9> a;
       for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) a[3 * i + j] = m(i, j);
+        for (int j = 0; j < 3; ++j) a[3 * i + j] = -m(i, j);
       snap.stress.push_back(a);
-      // Compression positive, as everywhere in the friction measures.
       const Eigen::Matrix3d sym = -0.5 * (m + m.transpose());
       snap.sigma_max.push_back(
           Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(sym, Eigen::EigenvaluesOnly)

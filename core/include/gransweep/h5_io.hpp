@@ -77,8 +77,8 @@ struct SeriesColumn {
 void write_series(const std::string& path, const std::vector<SeriesColumn>& columns,
                   const nlohmann::json& attributes);
 
-// One particle snapshot. stress is the particle's mean stress tensor, row-major
-// sigma_ij (Pa); sigma_max its largest principal stress (Pa).
+// One particle snapshot. stress is the particle's mean stress tensor (paper eq. 16),
+// row-major sigma_ij, compression positive (Pa); sigma_max its largest principal stress.
 struct Snapshot {
   double strain = 0, time = 0;
   std::uint64_t step = 0;
