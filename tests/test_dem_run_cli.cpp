@@ -127,3 +127,28 @@ TEST(DemRunCli, UnreadableSceneFileIsInvalidInput) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(DemRunCli, PrepareOnlyWritesTheSpecimenAndASpecimenSummary) {
+  const fs::path dir = fresh_dir("prepare");
+  const nlohmann::json scene = {{"kind", "simple_shear"},
+                                {"specimen", {{"scale", 0.03}}},
+                                {"numerics", {{"rotational_inertia_scale", 100}}}};
+  const Outcome o = dem_run(write_scene(dir, scene).string() + " --out " + (dir / "run").string() +
+                                " --prepare-only --quiet",
+                            dir);
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_TRUE(fs::exists(dir / "run/specimen.h5"));
+  const nlohmann::json summary = nlohmann::json::parse(read_file(dir / "run/summary.json"));
+  EXPECT_EQ(summary["kind"], "specimen");
+  EXPECT_GT(summary["specimen"]["solid_fraction_periodic"].get<double>(), 0.55);
+  EXPECT_LT(std::abs(summary["specimen"]["stress_error"].get<double>()), 0.01);
+  const std::string schema =
+      read_file(fs::path(GRANSWEEP_SOURCE_DIR) / "schemas/summary.schema.json");
+  const auto errors = gransweep::validate_against_schema(summary, schema.c_str());
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  EXPECT_FALSE(fs::exists(dir / "run/series.h5"));  // nothing sheared
+}
+
+}  // namespace

@@ -1,6 +1,7 @@
 // dem-run: the worker executable. One scene in, one run directory out.
 //   dem-run SCENE.json --out DIR [--threads N] [--quiet]
 //   dem-run --resume DIR [--threads N] [--quiet]     (continue from DIR/checkpoint.h5)
+//   dem-run SCENE.json --out DIR --prepare-only      (simple_shear: the specimen only)
 // Exit codes: 0 done, 2 invalid input, 3 numerical failure, 1 anything else.
 #include <omp.h>
 #include <unistd.h>
@@ -96,6 +97,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   app.add_flag("--quiet", quiet, "no progress output");
+  bool prepare_only = false;
+  app.add_flag("--prepare-only", prepare_only,
+               "simple_shear: prepare and save the specimen (specimen.h5), do not shear");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -130,6 +134,10 @@ int main(int argc, char** argv) {
       nlohmann::json copy = nlohmann::json::parse(in);
       if (!scene.specimen.file.empty()) copy["specimen"]["file"] = scene.specimen.file;
       gransweep::write_file_atomically(out_dir + "/scene.json", copy.dump(2) + "\n");
+    }
+    if (prepare_only) {
+      gransweep::prepare_specimen_only(scene, out_dir, make_phase_progress(quiet));
+      return kExitOk;
     }
     gransweep::run_shear_scene(scene, out_dir, resume, make_phase_progress(quiet));
     return kExitOk;

@@ -392,4 +392,27 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
   return summary;
 }
 
+nlohmann::json prepare_specimen_only(const Scene& scene, const std::string& dir,
+                                     const RunProgress& progress) {
+  fs::create_directories(dir);
+  const Particles probe = smallest_particle(scene, scene.contact);
+  const TimeStep ts = resolve_time_step(scene, probe);
+  const double dt = preparation_dt(scene, ts.dt, probe);
+  const auto start = Clock::now();
+  PreparedSpecimen prepared = prepare_specimen(scene, dt, [&](const std::string& phase, double f) {
+    if (progress) progress(phase, f, 0.0);
+  });
+  write_specimen(dir + "/specimen.h5", prepared.state, prepared.info);
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  nlohmann::json summary = {{"kind", "specimen"},
+                            {"particles", prepared.state.particles.size()},
+                            {"dt", dt},
+                            {"specimen", prepared.info},
+                            {"wall_seconds", wall},
+                            {"threads", omp_get_max_threads()},
+                            {"provenance", provenance_json()}};
+  write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
 }  // namespace gransweep

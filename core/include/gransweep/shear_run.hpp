@@ -29,4 +29,9 @@ using RunProgress =
 nlohmann::json run_shear_scene(const Scene& scene, const std::string& out_dir, bool resume,
                                const RunProgress& progress = {});
 
+// Prepares the scene's specimen only: writes out_dir/specimen.h5 and a summary.json of
+// kind "specimen". Shear jobs that share a preparation use this file (specimen.file).
+nlohmann::json prepare_specimen_only(const Scene& scene, const std::string& out_dir,
+                                     const RunProgress& progress = {});
+
 }  // namespace gransweep
