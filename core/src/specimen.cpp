@@ -96,12 +96,13 @@ double PlatenServo::velocity(double measured_stress, std::size_t platen_contacts
 }
 
 PlatenServo make_servo(const Scene& scene, const Box& box, const Particles& particles, double dt) {
-  (void)particles;
-  (void)dt;
+  double mass = 0;
+  for (double m : particles.m) mass += m;
+  const double contact_time = std::sqrt(mass / static_cast<double>(particles.size()) / scene.contact.kn);
   PlatenServo s;
   s.target_stress = scene.loading.normal_stress_kpa * 1e3;
   s.area = box.size[0] * box.size[2];
-  s.gain_per_step = scene.numerics.servo_gain;
+  s.gain_per_step = std::min(0.5, scene.numerics.servo_gain * dt / contact_time);
   s.stiffness = scene.contact.kn;
   s.max_speed = std::max(1.0, 10.0 * scene.loading.shear_velocity);
   return s;

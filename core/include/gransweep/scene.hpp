@@ -28,8 +28,10 @@ struct Numerics {
   // and twisting springs then no longer limit dt). 1 = physical spheres.
   double rotational_inertia_scale = 1.0;
   // Top-platen servo gain: the fraction of the normal-stress error the platen's motion
-  // would correct per step on its own contacts (the layer's compliance makes it less).
-  double servo_gain = 0.1;
+  // would correct on its own contacts per mean contact time sqrt(m_mean / K_n). Tied to
+  // the contact time rather than the step: a per-step gain that suits dt = 1e-7 s makes
+  // the platen chatter at 1e-8 s.
+  double servo_gain = 1.5;
 };
 
 struct TimeControl {
