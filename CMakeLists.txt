@@ -34,9 +34,11 @@ endif()
 
 add_subdirectory(schemas)
 add_subdirectory(core)
+add_subdirectory(runner)
 
 if(GRANSWEEP_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+  add_subdirectory(tests/runner)
 endif()

@@ -1,0 +1,37 @@
+# The campaign service: sweep specs, the SQLite campaign database and dem-sweep.
+# It talks to the kernel only through the scene loader (validation, defaults) here and,
+# later, through dem-run's command line and run directories.
+find_package(SQLite3 REQUIRED)
+
+# The sweep schema and the database schema are embedded, so dem-sweep validates with and
+# creates exactly what it was built against.
+set(GRANSWEEP_RUNNER_EMBED ${CMAKE_CURRENT_BINARY_DIR}/gransweep/runner_embedded.hpp)
+set(GRANSWEEP_RUNNER_EMBED_FILES ${CMAKE_CURRENT_SOURCE_DIR}/sweep.schema.json
+                                 ${CMAKE_CURRENT_SOURCE_DIR}/schema.sql)
+add_custom_command(
+  OUTPUT ${GRANSWEEP_RUNNER_EMBED}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${GRANSWEEP_RUNNER_EMBED}
+          "-DNAMES=kSweepSchema$<SEMICOLON>kSchemaSql"
+          "-DFILES=${CMAKE_CURRENT_SOURCE_DIR}/sweep.schema.json$<SEMICOLON>${CMAKE_CURRENT_SOURCE_DIR}/schema.sql"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  DEPENDS ${GRANSWEEP_RUNNER_EMBED_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  COMMENT "Embedding the sweep schema and the campaign database schema"
+  VERBATIM)
+add_custom_target(gransweep_runner_embed DEPENDS ${GRANSWEEP_RUNNER_EMBED})
+
+add_library(gransweep_runner
+  sha256.cpp
+  resolved_scene.cpp
+  sweep_spec.cpp
+  campaign_db.cpp
+)
+add_dependencies(gransweep_runner gransweep_runner_embed)
+target_include_directories(gransweep_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(gransweep_runner PUBLIC gransweep_core SQLite::SQLite3)
+target_compile_definitions(gransweep_runner PRIVATE
+  GRANSWEEP_CODE_VERSION="${GRANSWEEP_GIT_DESCRIBE}"
+  GRANSWEEP_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+
+add_executable(dem-sweep apps/dem_sweep.cpp)
+target_link_libraries(dem-sweep PRIVATE gransweep_runner CLI11::CLI11)

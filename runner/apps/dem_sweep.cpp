@@ -1,0 +1,116 @@
+// dem-sweep: campaigns of dem-run jobs in an SQLite database.
+//
+//   dem-sweep submit SPEC --db FILE [--rerun-stale]
+//   dem-sweep status --db FILE
+//
+// Exit codes: 0 done, 2 invalid input (the spec, the options), 1 anything else (e.g. a
+// database error). An invalid spec prints one line per error, each naming the JSON
+// pointer of the spec field at fault, and leaves the database untouched (not even
+// created).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "campaign_db.hpp"
+#include "gransweep/errors.hpp"
+#include "sweep_spec.hpp"
+
+namespace {
+
+using namespace gransweep::runner;
+
+int submit(const std::string& spec_path, const std::string& db_path, bool rerun_stale) {
+  // Everything is expanded and validated before the database is opened.
+  const Sweep sweep = load_sweep_file(spec_path);
+  CampaignDb db = CampaignDb::open(db_path);
+  const SubmitCounts c = db.submit(sweep, rerun_stale);
+  std::cout << "campaign " << c.campaign_id << ": " << c.jobs << " jobs (" << c.fresh << " new, "
+            << c.done << " already done, " << c.stale << " stale)\n";
+  if (c.campaign_existed) {
+    std::cout << "  the same spec was submitted before: campaign " << c.campaign_id << " reused\n";
+  }
+  if (sweep.points > sweep.jobs.size()) {
+    std::cout << "  " << sweep.points - sweep.jobs.size()
+              << " grid points give the same resolved scene as another and were merged\n";
+  }
+  if (c.stale > 0) {
+    std::cout << "  " << c.stale << " stale results (from another code version than "
+              << code_version() << ") "
+              << (rerun_stale ? "were queued to run again\n"
+                              : "are kept; submit with --rerun-stale to run them again\n");
+  }
+  if (c.queued > 0) {
+    std::cout << "  " << c.queued
+              << " jobs were already queued (pending, running or failed) by an earlier "
+                 "submission\n";
+  }
+  return 0;
+}
+
+int status(const std::string& db_path) {
+  CampaignDb db = CampaignDb::open(db_path, /*read_only=*/true);
+  const auto campaigns = db.status();
+  if (campaigns.empty()) std::cout << "no campaigns\n";
+  for (const CampaignStatus& s : campaigns) {
+    std::cout << "campaign " << s.id << " \"" << s.name << "\" (" << s.created << "): " << s.jobs
+              << " jobs: ";
+    bool first = true;
+    for (const char* state : {"pending", "running", "done", "failed", "cancelled"}) {
+      std::cout << (first ? "" : ", ") << s.by_state.at(state) << " " << state;
+      first = false;
+    }
+    std::cout << " (" << s.stale << " stale)\n";
+    for (const FailedJob& f : s.failed) {
+      std::string line = f.error.substr(0, f.error.find('\n'));
+      std::cout << "  failed " << f.hash.substr(0, 12) << ": "
+                << (f.has_exit_code ? "exit " + std::to_string(f.exit_code) : "no exit code")
+                << (line.empty() ? "" : ": " + line) << "\n";
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dem-sweep: sweep campaigns of dem-run jobs in an SQLite database"};
+  app.require_subcommand(1);
+
+  std::string spec_path, db_path;
+  bool rerun_stale = false;
+  CLI::App* submit_cmd =
+      app.add_subcommand("submit", "expand and validate a sweep spec, store its campaign and jobs");
+  submit_cmd->add_option("SPEC", spec_path, "sweep spec (JSON)")->required();
+  submit_cmd->add_option("--db", db_path, "campaign database (created when missing)")->required();
+  submit_cmd->add_flag("--rerun-stale", rerun_stale,
+                       "queue again the done jobs whose results came from another code version");
+
+  CLI::App* status_cmd = app.add_subcommand("status", "per-campaign job counts and failures");
+  status_cmd->add_option("--db", db_path, "campaign database")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+
+  try {
+    if (*submit_cmd) return submit(spec_path, db_path, rerun_stale);
+    if (*status_cmd) return status(db_path);
+  } catch (const gransweep::InvalidInput& e) {
+    for (const auto& line : e.errors()) std::cerr << "error: " << line << "\n";
+    return 2;
+  } catch (const DbError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 1;
+}

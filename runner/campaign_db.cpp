@@ -1,0 +1,302 @@
+#include "campaign_db.hpp"
+
+#include <sqlite3.h>
+
+#include <filesystem>
+
+#include "gransweep/runner_embedded.hpp"
+#include "sweep_spec.hpp"
+
+namespace gransweep::runner {
+namespace {
+
+const char* const kStates[] = {"pending", "running", "done", "failed", "cancelled"};
+
+[[noreturn]] void fail(sqlite3* db, const std::string& what) {
+  throw DbError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
+}
+
+// Rolls back unless committed.
+class Transaction {
+ public:
+  explicit Transaction(CampaignDb& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }
+  ~Transaction() {
+    if (!done_) sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+  void commit() {
+    db_.exec("COMMIT");
+    done_ = true;
+  }
+
+ private:
+  CampaignDb& db_;
+  bool done_ = false;
+};
+
+long long scalar(sqlite3* db, const char* sql) {
+  Statement s(db, sql);
+  return s.step() ? s.column_int(0) : 0;
+}
+
+// URI-escapes a file path for "file:" URIs.
+std::string uri_path(const std::string& path) {
+  std::string out;
+  static const char* const hex = "0123456789ABCDEF";
+  for (unsigned char c : path) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x20 || c >= 0x7f) {
+      out += '%';
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* code_version() {
+  return GRANSWEEP_CODE_VERSION;
+}
+
+// ---- Statement ---------------------------------------------------------------------------
+
+Statement::Statement(sqlite3* db, const char* sql) : db_(db) {
+  if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) {
+    fail(db, std::string("cannot prepare \"") + sql + "\"");
+  }
+}
+
+Statement::~Statement() {
+  sqlite3_finalize(stmt_);
+}
+
+Statement& Statement::bind(int i, const std::string& v) {
+  if (sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT) !=
+      SQLITE_OK) {
+    fail(db_, "cannot bind a parameter");
+  }
+  return *this;
+}
+
+Statement& Statement::bind(int i, long long v) {
+  if (sqlite3_bind_int64(stmt_, i, v) != SQLITE_OK) fail(db_, "cannot bind a parameter");
+  return *this;
+}
+
+Statement& Statement::bind_null(int i) {
+  if (sqlite3_bind_null(stmt_, i) != SQLITE_OK) fail(db_, "cannot bind a parameter");
+  return *this;
+}
+
+bool Statement::step() {
+  const int rc = sqlite3_step(stmt_);
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  fail(db_, std::string("cannot run \"") + sqlite3_sql(stmt_) + "\"");
+}
+
+void Statement::reset() {
+  sqlite3_reset(stmt_);
+  sqlite3_clear_bindings(stmt_);
+}
+
+void Statement::run() {
+  while (step()) {
+  }
+  reset();
+}
+
+long long Statement::column_int(int i) const {
+  return sqlite3_column_int64(stmt_, i);
+}
+
+std::string Statement::column_text(int i) const {
+  const auto* text = sqlite3_column_text(stmt_, i);
+  return text ? std::string(reinterpret_cast<const char*>(text),
+                            static_cast<std::size_t>(sqlite3_column_bytes(stmt_, i)))
+              : std::string();
+}
+
+bool Statement::column_null(int i) const {
+  return sqlite3_column_type(stmt_, i) == SQLITE_NULL;
+}
+
+// ---- CampaignDb --------------------------------------------------------------------------
+
+CampaignDb CampaignDb::open(const std::string& path, bool read_only) {
+  sqlite3* db = nullptr;
+  int rc;
+  if (read_only) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw DbError("no database at \"" + path + "\"");
+    const std::string uri = "file:" + uri_path(path) + "?mode=ro";
+    rc = sqlite3_open_v2(uri.c_str(), &db, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
+  } else {
+    rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  }
+  CampaignDb out(db);  // closes db whatever happens next
+  if (rc != SQLITE_OK) fail(db, "cannot open the database \"" + path + "\"");
+  sqlite3_busy_timeout(db, 5000);
+  out.exec("PRAGMA foreign_keys = ON");
+  // Reading user_version also tells a non-database file apart ("file is not a database").
+  const long long version = scalar(db, "PRAGMA user_version");
+  if (version > kSchemaVersion) {
+    throw DbError("\"" + path + "\" has campaign schema version " + std::to_string(version) +
+                  "; this dem-sweep knows version " + std::to_string(kSchemaVersion));
+  }
+  if (read_only) {
+    if (version != kSchemaVersion) throw DbError("\"" + path + "\" is not a campaign database");
+    return out;
+  }
+  if (version == 0) {
+    if (scalar(db, "SELECT count(*) FROM sqlite_schema") > 0) {
+      throw DbError("\"" + path + "\" is an SQLite database but not a campaign database");
+    }
+  }
+  {
+    Statement wal(db, "PRAGMA journal_mode = WAL");
+    if (!wal.step() || wal.column_text(0) != "wal") {
+      throw DbError("cannot switch \"" + path + "\" to WAL mode");
+    }
+  }  // finalised: no statement may be in progress at COMMIT
+  if (version == 0) out.init_schema();
+  return out;
+}
+
+CampaignDb::~CampaignDb() {
+  if (db_) sqlite3_close_v2(db_);
+}
+
+CampaignDb::CampaignDb(CampaignDb&& other) noexcept : db_(other.db_) {
+  other.db_ = nullptr;
+}
+
+void CampaignDb::exec(const char* sql) {
+  char* message = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+    std::string text = message ? message : sqlite3_errmsg(db_);
+    sqlite3_free(message);
+    throw DbError(std::string("SQL error: ") + text);
+  }
+}
+
+void CampaignDb::init_schema() {
+  Transaction t(*this);
+  // Checked again inside the transaction: another process may have just created it.
+  if (scalar(db_, "PRAGMA user_version") == 0) exec(embedded::kSchemaSql);
+  t.commit();
+}
+
+SubmitCounts CampaignDb::submit(const Sweep& sweep, bool rerun_stale) {
+  SubmitCounts counts;
+  Transaction t(*this);
+  {
+    Statement find(db_, "SELECT id FROM campaigns WHERE spec_hash = ?");
+    find.bind(1, sweep.spec_hash);
+    if (find.step()) {
+      counts.campaign_id = find.column_int(0);
+      counts.campaign_existed = true;
+    }
+  }
+  if (!counts.campaign_existed) {
+    Statement insert(db_,
+                     "INSERT INTO campaigns(name, spec_json, spec_hash, created, code_version) "
+                     "VALUES (?, ?, ?, strftime('%Y-%m-%dT%H:%M:%SZ', 'now'), ?)");
+    insert.bind(1, sweep.name).bind(2, sweep.spec_text).bind(3, sweep.spec_hash);
+    insert.bind(4, std::string(code_version()));
+    insert.run();
+    counts.campaign_id = sqlite3_last_insert_rowid(db_);
+  }
+
+  Statement insert_job(db_,
+                       "INSERT OR IGNORE INTO jobs(hash, scene_json, state, attempts) "
+                       "VALUES (?, ?, 'pending', 0)");
+  Statement job_state(db_, "SELECT state, code_version FROM jobs WHERE hash = ?");
+  Statement requeue(db_,
+                    "UPDATE jobs SET state = 'pending', error = NULL, exit_code = NULL "
+                    "WHERE hash = ?");
+  Statement link(db_,
+                 "INSERT OR IGNORE INTO campaign_jobs(campaign_id, job_hash, params_json) "
+                 "VALUES (?, ?, ?)");
+  const std::string version = code_version();
+  for (const SweepJob& job : sweep.jobs) {
+    insert_job.bind(1, job.hash).bind(2, job.scene_text);
+    insert_job.run();
+    if (sqlite3_changes(db_) == 1) {
+      ++counts.fresh;
+    } else {
+      job_state.bind(1, job.hash);
+      job_state.step();
+      const std::string state = job_state.column_text(0);
+      const std::string produced_by = job_state.column_text(1);
+      job_state.reset();
+      bool set_pending = false;
+      if (state == "done") {
+        if (produced_by == version) {
+          ++counts.done;
+        } else {
+          ++counts.stale;
+          set_pending = rerun_stale;
+        }
+      } else if (state == "cancelled") {
+        set_pending = true;  // asked for again
+      } else {
+        ++counts.queued;
+      }
+      if (set_pending) {
+        requeue.bind(1, job.hash);
+        requeue.run();
+        ++counts.requeued;
+      }
+    }
+    link.bind(1, counts.campaign_id).bind(2, job.hash).bind(3, job.params.dump());
+    link.run();
+  }
+  t.commit();
+  counts.jobs = sweep.jobs.size();
+  return counts;
+}
+
+std::vector<CampaignStatus> CampaignDb::status(std::size_t max_failed_listed) {
+  std::vector<CampaignStatus> out;
+  Statement campaigns(db_, "SELECT id, name, created FROM campaigns ORDER BY id");
+  Statement states(db_,
+                   "SELECT j.state, count(*), sum(j.state = 'done' AND "
+                   "coalesce(j.code_version, '') <> ?) FROM campaign_jobs c "
+                   "JOIN jobs j ON j.hash = c.job_hash WHERE c.campaign_id = ? GROUP BY j.state");
+  Statement failed(db_,
+                   "SELECT j.hash, j.exit_code, j.error FROM campaign_jobs c "
+                   "JOIN jobs j ON j.hash = c.job_hash "
+                   "WHERE c.campaign_id = ? AND j.state = 'failed' ORDER BY j.hash LIMIT ?");
+  while (campaigns.step()) {
+    CampaignStatus s;
+    s.id = campaigns.column_int(0);
+    s.name = campaigns.column_text(1);
+    s.created = campaigns.column_text(2);
+    for (const char* state : kStates) s.by_state[state] = 0;
+    states.bind(1, std::string(code_version())).bind(2, s.id);
+    while (states.step()) {
+      const auto n = static_cast<std::size_t>(states.column_int(1));
+      s.by_state[states.column_text(0)] = n;
+      s.jobs += n;
+      s.stale += static_cast<std::size_t>(states.column_int(2));
+    }
+    states.reset();
+    failed.bind(1, s.id).bind(2, static_cast<long long>(max_failed_listed));
+    while (failed.step()) {
+      FailedJob f;
+      f.hash = failed.column_text(0);
+      f.has_exit_code = !failed.column_null(1);
+      f.exit_code = failed.column_int(1);
+      f.error = failed.column_text(2);
+      s.failed.push_back(std::move(f));
+    }
+    failed.reset();
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+}  // namespace gransweep::runner

@@ -1,0 +1,105 @@
+// The campaign database (runner/schema.sql, schema version 1): SQLite in WAL mode with a
+// 5 s busy timeout; every write is one short BEGIN IMMEDIATE ... COMMIT transaction.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace gransweep::runner {
+
+struct Sweep;
+
+constexpr int kSchemaVersion = 1;
+
+// The code version compiled into this binary (git describe at configure time).
+const char* code_version();
+
+// A database problem (cannot open, not a campaign database, SQL error).
+class DbError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A prepared statement; binds by position (1-based), steps, reads columns.
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql);
+  ~Statement();
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& bind(int i, const std::string& v);
+  Statement& bind(int i, long long v);
+  Statement& bind_null(int i);
+  bool step();  // true while a row is available
+  void reset();
+  void run();  // step to completion, then reset
+  long long column_int(int i) const;
+  std::string column_text(int i) const;  // "" for NULL
+  bool column_null(int i) const;
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+struct SubmitCounts {
+  long long campaign_id = 0;
+  bool campaign_existed = false;  // the same spec (spec hash) was submitted before
+  std::size_t jobs = 0;           // distinct jobs of the campaign
+  std::size_t fresh = 0;          // not in the database before
+  std::size_t done = 0;           // already done by this code version
+  std::size_t stale = 0;          // done by another code version
+  std::size_t requeued = 0;       // stale (with rerun_stale) or cancelled jobs set pending
+  std::size_t queued = 0;         // already pending, running or failed
+};
+
+struct FailedJob {
+  std::string hash;
+  long long exit_code = 0;
+  bool has_exit_code = false;
+  std::string error;
+};
+
+struct CampaignStatus {
+  long long id = 0;
+  std::string name;
+  std::string created;
+  std::size_t jobs = 0;
+  std::map<std::string, std::size_t> by_state;  // every state, zeros included
+  std::size_t stale = 0;                        // done by another code version
+  std::vector<FailedJob> failed;                // the first few
+};
+
+class CampaignDb {
+ public:
+  // Opens (read-write: creating the file and the schema when needed) or, read-only,
+  // an existing database through a mode=ro URI. Throws DbError.
+  static CampaignDb open(const std::string& path, bool read_only = false);
+  ~CampaignDb();
+  CampaignDb(CampaignDb&&) noexcept;
+  CampaignDb& operator=(CampaignDb&&) = delete;
+  CampaignDb(const CampaignDb&) = delete;
+
+  sqlite3* handle() const { return db_; }
+  void exec(const char* sql);  // one or more statements, no results
+
+  // Stores the campaign and its jobs in one transaction (see dem-sweep submit).
+  SubmitCounts submit(const Sweep& sweep, bool rerun_stale);
+
+  std::vector<CampaignStatus> status(std::size_t max_failed_listed = 10);
+
+ private:
+  explicit CampaignDb(sqlite3* db) : db_(db) {}
+  void init_schema();
+  sqlite3* db_ = nullptr;
+};
+
+}  // namespace gransweep::runner

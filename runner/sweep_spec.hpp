@@ -1,0 +1,42 @@
+// Sweep specs (runner/sweep.schema.json): loading, validation and expansion into jobs.
+//
+// Every problem is reported against the JSON pointer of the SPEC field that causes it,
+// e.g.
+//   /grid/~1contact~1mup: the scene has no key /contact/mup (allowed: kn, ks, ...)
+//   /grid/~1contact~1mu_p/2: -0.1 is rejected by the scene schema: /contact/mu_p: ...
+//   /max_jobs: the spec expands to 12000 jobs (grid 100 x 120), above max_jobs = 10000
+// and every expanded scene is validated (load_scene_text) before a sweep is returned.
+#pragma once
+
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace gransweep::runner {
+
+// One concrete job of a sweep.
+struct SweepJob {
+  std::string hash;        // SHA-256 of scene_text
+  std::string scene_text;  // canonical resolved scene (resolved_scene.hpp)
+  nlohmann::json params;   // scene pointer -> value set by the grid, zip and repeats
+};
+
+struct Sweep {
+  std::string name;
+  nlohmann::json spec;         // the spec, a file base replaced by the scene it names
+  std::string spec_text;       // spec.dump(): canonical
+  std::string spec_hash;       // SHA-256 of spec_text
+  std::size_t points = 0;      // grid points x repeats, before merging identical scenes
+  std::vector<SweepJob> jobs;  // distinct scenes, in expansion order
+};
+
+constexpr long long kDefaultMaxJobs = 10000;
+
+// Throws gransweep::InvalidInput (one line per problem, each naming a spec pointer).
+// spec_dir: the directory a relative base path (and an inline base's relative
+// specimen.file) resolves against.
+Sweep load_sweep_text(const std::string& text, const std::string& spec_dir);
+Sweep load_sweep_file(const std::string& path);
+
+}  // namespace gransweep::runner

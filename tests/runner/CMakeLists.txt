@@ -1,0 +1,13 @@
+add_executable(gransweep_runner_tests
+  test_sha256.cpp
+  test_sweep_spec.cpp
+  test_dem_sweep_cli.cpp
+)
+target_link_libraries(gransweep_runner_tests PRIVATE gransweep_runner GTest::gtest_main)
+target_compile_definitions(gransweep_runner_tests PRIVATE
+  DEM_SWEEP_PATH="$<TARGET_FILE:dem-sweep>"
+  GRANSWEEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(gransweep_runner_tests dem-sweep)
+include(GoogleTest)
+gtest_discover_tests(gransweep_runner_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)

@@ -1,0 +1,250 @@
+// dem-sweep submit and status, end to end through the executable.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <string>
+#include <vector>
+
+#include "campaign_db.hpp"
+#include "runner_test_support.hpp"
+
+namespace {
+
+using runner_test::dem_sweep;
+using runner_test::quoted;
+using runner_test::read_file;
+using runner_test::ScratchDir;
+using runner_test::write_file;
+namespace fs = std::filesystem;
+
+const char* const kBase = R"({"kind":"simple_shear","specimen":{"scale":0.03}})";
+
+std::string spec(const std::string& name, const std::string& rest) {
+  return std::string(R"({"name":")") + name + R"(","base":)" + kBase + rest + "}";
+}
+
+// A small read-write connection for checks and for playing the part of a runner.
+class Db {
+ public:
+  explicit Db(const fs::path& path) {
+    EXPECT_EQ(sqlite3_open(path.string().c_str(), &db_), SQLITE_OK);
+    sqlite3_busy_timeout(db_, 5000);
+  }
+  ~Db() { sqlite3_close(db_); }
+  long long scalar(const std::string& sql) {
+    sqlite3_stmt* s = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sql;
+    long long v = -1;
+    if (sqlite3_step(s) == SQLITE_ROW) v = sqlite3_column_int64(s, 0);
+    sqlite3_finalize(s);
+    return v;
+  }
+  std::string text(const std::string& sql) {
+    sqlite3_stmt* s = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sql;
+    std::string v;
+    if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0)) {
+      v = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+    }
+    sqlite3_finalize(s);
+    return v;
+  }
+  void exec(const std::string& sql) {
+    EXPECT_EQ(sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sql;
+  }
+
+ private:
+  sqlite3* db_ = nullptr;
+};
+
+// The job of a campaign whose mu_p is the given value.
+std::string job_with_mu_p(Db& db, const std::string& mu_p) {
+  return db.text(
+      "SELECT job_hash FROM campaign_jobs WHERE json_extract(params_json, "
+      "'$.\"/contact/mu_p\"') = " +
+      mu_p);
+}
+
+}  // namespace
+
+TEST(DemSweepSubmit, SubmitTwiceAddsNoDuplicateJobs) {
+  ScratchDir dir;
+  write_file(dir / "grid.json",
+             spec("grid", R"(,"grid":{"/contact/mu_p":[0.1,0.4,0.8],"/contact/mu_r":[0,0.4]})"));
+  const std::string args =
+      "submit " + quoted((dir / "grid.json").string()) + " --db " + quoted((dir / "c.db").string());
+  auto r = dem_sweep(args, dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')),
+            "campaign 1: 6 jobs (6 new, 0 already done, 0 stale)");
+
+  r = dem_sweep(args, dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')),
+            "campaign 1: 6 jobs (0 new, 0 already done, 0 stale)");
+
+  Db db(dir / "c.db");
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs"), 6);
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM campaigns"), 1);
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM campaign_jobs"), 6);
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE state = 'pending'"), 6);
+  EXPECT_EQ(db.scalar("PRAGMA user_version"), 1);
+  EXPECT_EQ(db.text("PRAGMA journal_mode"), "wal");
+  EXPECT_EQ(db.text("PRAGMA integrity_check"), "ok");
+  // Each job's hash is the SHA-256 of its stored scene, and the campaign keeps the spec.
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE length(hash) = 64"), 6);
+  EXPECT_EQ(db.text("SELECT name FROM campaigns"), "grid");
+  EXPECT_EQ(db.text("SELECT code_version FROM campaigns"), gransweep::runner::code_version());
+}
+
+TEST(DemSweepSubmit, OverlappingSpecReusesDoneJobs) {
+  ScratchDir dir;
+  const std::string db_arg = " --db " + quoted((dir / "c.db").string());
+  write_file(dir / "a.json", spec("a", R"(,"grid":{"/contact/mu_p":[0.1,0.4]})"));
+  write_file(dir / "b.json", spec("b", R"(,"grid":{"/contact/mu_p":[0.40,0.8]})"));
+  ASSERT_EQ(dem_sweep("submit " + quoted((dir / "a.json").string()) + db_arg, dir.path()).exit_code,
+            0);
+  {
+    Db db(dir / "c.db");
+    const std::string hash = job_with_mu_p(db, "0.4");
+    ASSERT_EQ(hash.size(), 64u);
+    db.exec("UPDATE jobs SET state = 'done', code_version = '" +
+            std::string(gransweep::runner::code_version()) + "' WHERE hash = '" + hash + "'");
+  }
+  auto r = dem_sweep("submit " + quoted((dir / "b.json").string()) + db_arg, dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')),
+            "campaign 2: 2 jobs (1 new, 1 already done, 0 stale)");
+  Db db(dir / "c.db");
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs"), 3);
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE state = 'done'"), 1);
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM campaign_jobs"), 4);
+}
+
+TEST(DemSweepSubmit, StaleResultsAreReportedAndRerunOnlyWhenAsked) {
+  ScratchDir dir;
+  const std::string args =
+      "submit " + quoted((dir / "a.json").string()) + " --db " + quoted((dir / "c.db").string());
+  write_file(dir / "a.json", spec("a", R"(,"grid":{"/contact/mu_p":[0.1,0.4]})"));
+  ASSERT_EQ(dem_sweep(args, dir.path()).exit_code, 0);
+  {
+    Db db(dir / "c.db");
+    db.exec("UPDATE jobs SET state = 'done', code_version = 'v0-old' WHERE hash = '" +
+            job_with_mu_p(db, "0.1") + "'");
+  }
+  auto r = dem_sweep(args, dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')),
+            "campaign 1: 2 jobs (0 new, 0 already done, 1 stale)");
+  EXPECT_NE(r.out.find("--rerun-stale"), std::string::npos) << r.out;
+  {
+    Db db(dir / "c.db");
+    EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE state = 'done'"), 1);
+  }
+  auto st = dem_sweep("status --db " + quoted((dir / "c.db").string()), dir.path());
+  ASSERT_EQ(st.exit_code, 0) << st.err;
+  EXPECT_NE(st.out.find("(1 stale)"), std::string::npos) << st.out;
+
+  r = dem_sweep(args + " --rerun-stale", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  Db db(dir / "c.db");
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE state = 'pending'"), 2);
+}
+
+TEST(DemSweepSubmit, BadSpecsExit2NamingTheFieldAndLeaveTheDbUnchanged) {
+  ScratchDir dir;
+  const fs::path db_path = dir / "c.db";
+  write_file(dir / "good.json", spec("good", R"(,"grid":{"/contact/mu_p":[0.1,0.4]})"));
+  ASSERT_EQ(dem_sweep("submit " + quoted((dir / "good.json").string()) + " --db " +
+                          quoted(db_path.string()),
+                      dir.path())
+                .exit_code,
+            0);
+  ASSERT_FALSE(fs::exists(dir / "c.db-wal"));
+  const std::string before = read_file(db_path);
+  ASSERT_FALSE(before.empty());
+
+  std::string big = "[";
+  for (int i = 0; i < 101; ++i) {
+    if (i > 0) big += ',';
+    big += std::to_string(i * 0.01);
+  }
+  big += "]";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"name":"x","base":)" + std::string(kBase) + R"(,"grid":{"/contact/mu_p":[0.1})",
+       "/: invalid JSON"},
+      {spec("x", R"(,"grid":{"/contact/mu_p":[0.1]},"colour":"red")"), "/colour: unknown key"},
+      {spec("x", R"(,"repeats":"two")"), "/repeats: expected an integer"},
+      {spec("x", R"(,"grid":{"/contact/mu_p":[]})"), "/grid/~1contact~1mu_p: expected an array"},
+      {spec("x", R"(,"grid":{"/contact/mu_p":)" + big + R"(,"/contact/mu_r":)" + big + "}"),
+       "/grid: the spec expands to 10201 jobs"},
+      {spec("x", R"(,"grid":{"/contact/mu_p":[0.1,0.2,0.3]},"max_jobs":2)"),
+       "/max_jobs: the spec expands to 3 jobs"},
+      {spec("x", R"(,"grid":{"/contac/mu_p":[0.1]})"),
+       "/grid/~1contac~1mu_p: the scene has no key /contac/mu_p"},
+      {spec("x", R"(,"grid":{"/contact/mup":[0.1]})"),
+       "/grid/~1contact~1mup: the scene has no key /contact/mup"},
+      {spec("x", R"(,"grid":{"/contact/mu_p":[0.1,-0.1]})"),
+       "/grid/~1contact~1mu_p/1: -0.1 is rejected by the scene schema: /contact/mu_p: expected a "
+       "number >= 0"},
+  };
+  for (const auto& [text, expected] : cases) {
+    write_file(dir / "bad.json", text);
+    for (const fs::path& db : {db_path, dir / "never.db"}) {
+      const auto r = dem_sweep(
+          "submit " + quoted((dir / "bad.json").string()) + " --db " + quoted(db.string()),
+          dir.path());
+      EXPECT_EQ(r.exit_code, 2) << text;
+      EXPECT_NE(r.err.find("error: " + expected), std::string::npos)
+          << "expected: " << expected << "\ngot: " << r.err;
+      EXPECT_TRUE(r.out.empty()) << r.out;
+    }
+    EXPECT_EQ(read_file(db_path), before) << text;
+    EXPECT_FALSE(fs::exists(dir / "c.db-wal")) << text;
+    EXPECT_FALSE(fs::exists(dir / "never.db")) << text;
+  }
+  // A missing spec file too.
+  const auto r = dem_sweep("submit " + quoted((dir / "nope.json").string()) + " --db " +
+                               quoted((dir / "never.db").string()),
+                           dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cannot open sweep spec file"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "never.db"));
+}
+
+TEST(DemSweepStatus, ListsCountsPerCampaign) {
+  ScratchDir dir;
+  const std::string db_arg = " --db " + quoted((dir / "c.db").string());
+  write_file(dir / "a.json", spec("alpha", R"(,"grid":{"/contact/mu_p":[0.1,0.4,0.8]})"));
+  write_file(dir / "b.json", spec("beta", R"(,"grid":{"/contact/mu_r":[0.1]})"));
+  ASSERT_EQ(dem_sweep("submit " + quoted((dir / "a.json").string()) + db_arg, dir.path()).exit_code,
+            0);
+  ASSERT_EQ(dem_sweep("submit " + quoted((dir / "b.json").string()) + db_arg, dir.path()).exit_code,
+            0);
+  {
+    Db db(dir / "c.db");
+    db.exec(
+        "UPDATE jobs SET state = 'failed', exit_code = 3, error = 'overlap too large\nmore' "
+        "WHERE hash = '" +
+        job_with_mu_p(db, "0.8") + "'");
+    db.exec("UPDATE jobs SET state = 'running' WHERE hash = '" + job_with_mu_p(db, "0.1") + "'");
+  }
+  const std::string before = read_file(dir / "c.db");
+  const auto r = dem_sweep("status" + db_arg, dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("campaign 1 \"alpha\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(": 3 jobs: 1 pending, 1 running, 0 done, 1 failed, 0 cancelled (0 stale)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("campaign 2 \"beta\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(": 1 jobs: 1 pending, 0 running, 0 done, 0 failed, 0 cancelled (0 stale)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find(": exit 3: overlap too large\n"), std::string::npos) << r.out;
+  EXPECT_EQ(read_file(dir / "c.db"), before);  // read-only
+
+  const auto missing = dem_sweep("status --db " + quoted((dir / "none.db").string()), dir.path());
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.err.find("no database"), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(dir / "none.db"));
+}
