@@ -35,3 +35,15 @@ target_compile_definitions(gransweep_runner PRIVATE
 
 add_executable(dem-sweep apps/dem_sweep.cpp)
 target_link_libraries(dem-sweep PRIVATE gransweep_runner CLI11::CLI11)
+
+# Queries over the generated results_by_params view (dem-sweep query).
+target_sources(gransweep_runner PRIVATE results_view.cpp where_parser.cpp query.cpp)
+target_sources(dem-sweep PRIVATE query_command.cpp)
+
+# The local executor (dem-sweep run, retry, cancel): runner lock, worker pool, ingest.
+target_sources(gransweep_runner PRIVATE runner_lock.cpp ingest.cpp executor.cpp)
+target_sources(dem-sweep PRIVATE executor_command.cpp)
+# Fallback location of the worker: the dem-run this build makes.
+set_property(SOURCE executor.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             GRANSWEEP_DEM_RUN_PATH="$<TARGET_FILE:dem-run>")
+add_dependencies(dem-sweep dem-run)

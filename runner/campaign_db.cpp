@@ -16,23 +16,6 @@ const char* const kStates[] = {"pending", "running", "done", "failed", "cancelle
   throw DbError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
 }
 
-// Rolls back unless committed.
-class Transaction {
- public:
-  explicit Transaction(CampaignDb& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }
-  ~Transaction() {
-    if (!done_) sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
-  }
-  void commit() {
-    db_.exec("COMMIT");
-    done_ = true;
-  }
-
- private:
-  CampaignDb& db_;
-  bool done_ = false;
-};
-
 long long scalar(sqlite3* db, const char* sql) {
   Statement s(db, sql);
   return s.step() ? s.column_int(0) : 0;
@@ -82,6 +65,11 @@ Statement& Statement::bind(int i, const std::string& v) {
 
 Statement& Statement::bind(int i, long long v) {
   if (sqlite3_bind_int64(stmt_, i, v) != SQLITE_OK) fail(db_, "cannot bind a parameter");
+  return *this;
+}
+
+Statement& Statement::bind_double(int i, double v) {
+  if (sqlite3_bind_double(stmt_, i, v) != SQLITE_OK) fail(db_, "cannot bind a parameter");
   return *this;
 }
 
@@ -297,6 +285,19 @@ std::vector<CampaignStatus> CampaignDb::status(std::size_t max_failed_listed) {
     out.push_back(std::move(s));
   }
   return out;
+}
+
+Transaction::Transaction(CampaignDb& db) : db_(db) {
+  db_.exec("BEGIN IMMEDIATE");
+}
+
+Transaction::~Transaction() {
+  if (!done_) sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+}
+
+void Transaction::commit() {
+  db_.exec("COMMIT");
+  done_ = true;
 }
 
 }  // namespace gransweep::runner

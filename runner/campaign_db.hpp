@@ -37,6 +37,7 @@ class Statement {
 
   Statement& bind(int i, const std::string& v);
   Statement& bind(int i, long long v);
+  Statement& bind_double(int i, double v);
   Statement& bind_null(int i);
   bool step();  // true while a row is available
   void reset();
@@ -100,6 +101,21 @@ class CampaignDb {
   explicit CampaignDb(sqlite3* db) : db_(db) {}
   void init_schema();
   sqlite3* db_ = nullptr;
+};
+
+// BEGIN IMMEDIATE ... COMMIT, rolled back unless commit() is reached: every write to the
+// campaign database is one short transaction of this kind.
+class Transaction {
+ public:
+  explicit Transaction(CampaignDb& db);
+  ~Transaction();
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  void commit();
+
+ private:
+  CampaignDb& db_;
+  bool done_ = false;
 };
 
 }  // namespace gransweep::runner

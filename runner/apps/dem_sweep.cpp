@@ -2,6 +2,9 @@
 //
 //   dem-sweep submit SPEC --db FILE [--rerun-stale]
 //   dem-sweep status --db FILE
+//   dem-sweep query --db FILE [--campaign ID] [--where COND] [--columns a,b,c]
+//                   [--format table|csv|json]      (runner/query_command.hpp)
+//   dem-sweep run|retry|cancel --db FILE ...        (runner/executor_command.hpp)
 //
 // Exit codes: 0 done, 2 invalid input (the spec, the options), 1 anything else (e.g. a
 // database error). An invalid spec prints one line per error, each naming the JSON
@@ -12,7 +15,10 @@
 #include <iostream>
 
 #include "campaign_db.hpp"
+#include "executor_command.hpp"
 #include "gransweep/errors.hpp"
+#include "query_command.hpp"
+#include "results_view.hpp"
 #include "sweep_spec.hpp"
 
 namespace {
@@ -24,6 +30,7 @@ int submit(const std::string& spec_path, const std::string& db_path, bool rerun_
   const Sweep sweep = load_sweep_file(spec_path);
   CampaignDb db = CampaignDb::open(db_path);
   const SubmitCounts c = db.submit(sweep, rerun_stale);
+  refresh_results_view(db.handle());  // the swept parameters may have grown
   std::cout << "campaign " << c.campaign_id << ": " << c.jobs << " jobs (" << c.fresh << " new, "
             << c.done << " already done, " << c.stale << " stale)\n";
   if (c.campaign_existed) {
@@ -87,6 +94,9 @@ int main(int argc, char** argv) {
 
   CLI::App* status_cmd = app.add_subcommand("status", "per-campaign job counts and failures");
   status_cmd->add_option("--db", db_path, "campaign database")->required();
+
+  add_query_command(app);
+  add_run_commands(app);  // run, retry, cancel (runner/executor_command.hpp)
 
   try {
     app.parse(argc, argv);

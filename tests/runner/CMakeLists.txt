@@ -11,3 +11,10 @@ add_dependencies(gransweep_runner_tests dem-sweep)
 include(GoogleTest)
 gtest_discover_tests(gransweep_runner_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
+
+# dem-sweep query, results_by_params and the --where parser.
+target_sources(gransweep_runner_tests PRIVATE test_query.cpp test_query_where.cpp)
+
+# dem-sweep run, retry, cancel: real dem-sweep and dem-run processes.
+target_sources(gransweep_runner_tests PRIVATE test_run.cpp)
+add_dependencies(gransweep_runner_tests dem-run)

@@ -1,0 +1,615 @@
+#include "executor.hpp"
+
+#include <fcntl.h>
+#include <sqlite3.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "campaign_db.hpp"
+#include "gransweep/summary.hpp"
+#include "ingest.hpp"
+#include "runner_lock.hpp"
+
+#ifndef GRANSWEEP_DEM_RUN_PATH
+#define GRANSWEEP_DEM_RUN_PATH ""
+#endif
+
+namespace gransweep::runner {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+}
+
+// Jobs of the runner's scope: one campaign (?1 > 0) or all.
+const char* const kScope =
+    "(?1 = 0 OR hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign_id = ?1))";
+
+std::string sql(const std::string& head, const std::string& tail = "") {
+  return head + kScope + tail;
+}
+
+bool is_executable(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+}
+
+std::string host_name() {
+  char buf[256] = {};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+int core_count() {
+  const long n = ::sysconf(_SC_NPROCESSORS_ONLN);
+  return n > 0 ? static_cast<int>(n) : 1;
+}
+
+// The arguments of a live process, or empty when it is gone (or a zombie).
+std::vector<std::string> process_args(long pid) {
+  std::vector<std::string> out;
+  {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string line;
+    if (!std::getline(stat, line)) return out;
+    const auto paren = line.rfind(')');
+    if (paren != std::string::npos && paren + 2 < line.size() && line[paren + 2] == 'Z') {
+      return out;
+    }
+  }
+  std::ifstream in("/proc/" + std::to_string(pid) + "/cmdline", std::ios::binary);
+  std::string arg;
+  while (std::getline(in, arg, '\0')) out.push_back(arg);
+  return out;
+}
+
+// A dem-run process working in run_dir (so a recycled pid is never killed by mistake).
+bool is_worker_of(long pid, const std::string& run_dir) {
+  const auto args = process_args(pid);
+  if (args.empty() || fs::path(args[0]).filename() != "dem-run") return false;
+  return std::any_of(args.begin(), args.end(),
+                     [&](const std::string& a) { return a.find(run_dir) != std::string::npos; });
+}
+
+// The last `lines` lines of worker.log written by the latest attempt (after its header).
+std::string log_tail(const fs::path& log, std::size_t lines = 20) {
+  std::ifstream in(log, std::ios::binary);
+  std::deque<std::string> tail;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("=== dem-sweep: attempt", 0) == 0) {
+      tail.clear();
+      continue;
+    }
+    tail.push_back(line);
+    if (tail.size() > lines) tail.pop_front();
+  }
+  std::string out;
+  for (const auto& l : tail) out += (out.empty() ? "" : "\n") + l;
+  return out;
+}
+
+// The scene a worker runs: the job's scene, and for shear scenes a checkpoint at least
+// every minute unless the scene asks for another cadence than the default (10 min).
+std::string run_scene_text(const std::string& scene_json) {
+  nlohmann::json scene = nlohmann::json::parse(scene_json);
+  if (scene.value("kind", "") == "simple_shear") {
+    nlohmann::json& out = scene["output"];
+    if (!out.is_object()) out = nlohmann::json::object();
+    if (!out.contains("checkpoint_every_minutes") || out["checkpoint_every_minutes"] == 10 ||
+        out["checkpoint_every_minutes"] == 10.0) {
+      out["checkpoint_every_minutes"] = 1;
+    }
+  }
+  return scene.dump(2) + "\n";
+}
+
+struct Worker {
+  std::string hash;
+  std::string scene_json;
+  fs::path run_dir;
+  bool resumed = false;
+  bool cancelled = false;  // its job was cancelled: SIGTERMed, the state stays cancelled
+  bool stopping = false;   // the runner is stopping: SIGTERMed, the job goes back to pending
+};
+
+class Runner {
+ public:
+  Runner(const RunOptions& o, std::string dem_run, CampaignDb& db)
+      : o_(o), dem_run_(std::move(dem_run)), db_(db), host_(host_name()) {
+    workers_ = o.workers > 0 ? o.workers : core_count();
+    threads_ = std::max(1, core_count() / workers_);
+    runs_root_ = fs::absolute(fs::path(o.db_path + ".runs")).lexically_normal();
+    tty_ = ::isatty(STDERR_FILENO) != 0;
+  }
+
+  int run() {
+    recover();
+    start_ = Clock::now();
+    auto next_claim = Clock::now();
+    auto next_cancel_check = Clock::now();
+    while (true) {
+      const bool reaped = reap();
+      if (g_stop_signal) break;
+      const auto now = Clock::now();
+      if (!live_.empty() && now >= next_cancel_check) {
+        check_cancelled();
+        next_cancel_check = now + std::chrono::milliseconds(500);
+      }
+      bool idle = false;
+      if (static_cast<int>(live_.size()) < workers_ && (reaped || now >= next_claim)) {
+        const std::size_t started = claim_and_start(workers_ - static_cast<int>(live_.size()));
+        idle = started == 0 && live_.empty();
+        next_claim =
+            now + (o_.follow ? std::chrono::milliseconds(1000) : std::chrono::milliseconds(250));
+        if (started > 0) next_claim = now;  // maybe more to claim on the next turn
+      }
+      progress(false);
+      if (idle && !o_.follow && counts()["pending"] == 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (g_stop_signal) {
+      stop_workers();
+      progress(true);
+      if (!o_.quiet)
+        std::cerr << "dem-sweep: stopped by signal " << g_stop_signal
+                  << "; the jobs that were running are pending again\n";
+      return 130;
+    }
+    progress(true);
+    auto c = counts();
+    std::cerr << "dem-sweep: finished: " << c["done"] << " done, " << c["failed"] << " failed"
+              << (c["cancelled"] ? ", " + std::to_string(c["cancelled"]) + " cancelled" : "")
+              << (c["failed"] ? " (dem-sweep status lists the failures, dem-sweep retry "
+                                "queues them again)"
+                              : "")
+              << "\n";
+    return 0;
+  }
+
+ private:
+  // Jobs left 'running' by a runner that died: kill their orphan workers, if any, and
+  // put them back to pending (undoing the claim).
+  void recover() {
+    struct Orphan {
+      long pid;
+      std::string run_dir;
+    };
+    std::vector<Orphan> orphans;
+    {
+      Statement s(db_.handle(),
+                  "SELECT pid, run_dir FROM jobs WHERE state IN ('running', 'cancelled') AND "
+                  "pid IS NOT NULL AND run_dir IS NOT NULL AND host = ?");
+      s.bind(1, host_);
+      while (s.step()) orphans.push_back({static_cast<long>(s.column_int(0)), s.column_text(1)});
+    }
+    for (const Orphan& w : orphans) {
+      if (w.pid <= 0 || w.pid == ::getpid() || !is_worker_of(w.pid, w.run_dir)) continue;
+      ::kill(static_cast<pid_t>(w.pid), SIGKILL);
+      const auto deadline = Clock::now() + std::chrono::seconds(10);
+      while (!process_args(w.pid).empty() && Clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    }
+    Transaction t(db_);
+    db_.exec(
+        "UPDATE jobs SET state = 'pending', attempts = max(attempts - 1, 0), pid = NULL "
+        "WHERE state = 'running'");
+    t.commit();
+  }
+
+  std::map<std::string, long long> counts() {
+    std::map<std::string, long long> out;
+    Statement s(db_.handle(),
+                sql("SELECT state, count(*) FROM jobs WHERE ", " GROUP BY state").c_str());
+    s.bind(1, o_.campaign);
+    while (s.step()) out[s.column_text(0)] = s.column_int(1);
+    return out;
+  }
+
+  void progress(bool final) {
+    if (o_.quiet) return;
+    const auto now = Clock::now();
+    if (!final && now - last_progress_ < std::chrono::seconds(1)) return;
+    auto c = counts();
+    std::ostringstream line;
+    line << "done " << c["done"] << " / running " << c["running"] << " / failed " << c["failed"]
+         << " / pending " << c["pending"] << ", ETA ";
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const long long left = c["pending"] + c["running"];
+    if (left == 0) {
+      line << "0 s";
+    } else if (finished_here_ > 0 && elapsed > 0) {
+      line << static_cast<long long>(
+                  elapsed / static_cast<double>(finished_here_) * static_cast<double>(left) + 0.5)
+           << " s";
+    } else {
+      line << "--";
+    }
+    const std::string text = line.str();
+    last_progress_ = now;
+    if (tty_) {
+      std::cerr << "\r" << text << "\033[K" << (final ? "\n" : "") << std::flush;
+    } else if (text != last_line_ || final) {
+      std::cerr << text << "\n" << std::flush;
+    }
+    last_line_ = text;
+  }
+
+  // Claims up to n pending jobs (one transaction) and starts their workers.
+  std::size_t claim_and_start(int n) {
+    struct Claimed {
+      std::string hash, scene;
+      long long attempts;
+    };
+    std::vector<Claimed> claimed;
+    {
+      Transaction t(db_);
+      {
+        Statement s(db_.handle(),
+                    sql("SELECT hash, scene_json, attempts FROM jobs WHERE state = 'pending' AND ",
+                        " ORDER BY rowid LIMIT ?2")
+                        .c_str());
+        s.bind(1, o_.campaign).bind(2, static_cast<long long>(n));
+        while (s.step()) claimed.push_back({s.column_text(0), s.column_text(1), s.column_int(2)});
+      }
+      Statement u(db_.handle(),
+                  "UPDATE jobs SET state = 'running', attempts = attempts + 1, pid = NULL, "
+                  "host = ?, started = strftime('%Y-%m-%dT%H:%M:%SZ', 'now'), finished = NULL, "
+                  "run_dir = ? WHERE hash = ?");
+      for (const Claimed& c : claimed) {
+        u.bind(1, host_).bind(2, (runs_root_ / c.hash).string()).bind(3, c.hash);
+        u.run();
+      }
+      t.commit();
+    }
+    std::size_t started = 0;
+    for (const Claimed& c : claimed) {
+      if (start(c.hash, c.scene, c.attempts + 1)) ++started;
+    }
+    return started;
+  }
+
+  // Starts the worker of a claimed job; false when the job needed none (its run dir held
+  // a result already, now ingested) or could not be started (then it failed).
+  bool start(const std::string& hash, const std::string& scene_json, long long attempt) {
+    const fs::path dir = runs_root_ / hash;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    // A result already there (the runner died between the worker finishing and the
+    // ingest): ingest it instead of running again, if this code version produced it.
+    if (fs::exists(dir / "summary.json")) {
+      try {
+        RunSummary s = read_summary(dir);
+        const auto prov = s.json.find("provenance");
+        if (prov != s.json.end() && prov->is_object() &&
+            prov->value("code_version", "") == code_version()) {
+          ingest_summary(db_, hash, scene_json, s);
+          ++finished_here_;
+          return false;
+        }
+      } catch (const SummaryError&) {
+      }
+      fs::remove(dir / "summary.json", ec);  // unreadable or stale: run again
+      fs::remove(dir / "checkpoint.h5", ec);
+    }
+    const bool resume = fs::exists(dir / "checkpoint.h5") && fs::exists(dir / "scene.json");
+    std::vector<std::string> args = {dem_run_};
+    if (resume) {
+      args.insert(args.end(), {"--resume", dir.string()});
+    } else {
+      try {
+        write_file_atomically((dir / "scene.json").string(), run_scene_text(scene_json));
+      } catch (const std::exception& e) {
+        mark(hash, "failed", std::nullopt, std::string("cannot write scene.json: ") + e.what());
+        return false;
+      }
+      args.insert(args.end(), {(dir / "scene.json").string(), "--out", dir.string()});
+    }
+    args.insert(args.end(), {"--quiet", "--threads", std::to_string(threads_)});
+
+    const fs::path log = dir / "worker.log";
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd < 0) {
+      mark(hash, "failed", std::nullopt,
+           "cannot open " + log.string() + ": " + std::strerror(errno));
+      return false;
+    }
+    std::string header = "=== dem-sweep: attempt " + std::to_string(attempt) + ":";
+    for (const auto& a : args) header += " " + a;
+    header += " ===\n";
+    if (::write(fd, header.data(), header.size()) < 0) {
+      // the log is a convenience: run anyway
+    }
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const pid_t parent = ::getpid();
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      // Own process group (a terminal's Ctrl-C reaches the runner only, which stops the
+      // workers itself); dies with the runner (a SIGKILLed runner leaves no orphans).
+      ::setpgid(0, 0);
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent) ::_exit(1);
+      const int null = ::open("/dev/null", O_RDONLY);
+      if (null >= 0) ::dup2(null, STDIN_FILENO);
+      ::dup2(fd, STDOUT_FILENO);
+      ::dup2(fd, STDERR_FILENO);
+      ::signal(SIGINT, SIG_DFL);
+      ::signal(SIGTERM, SIG_DFL);
+      ::execv(argv[0], argv.data());
+      const char msg[] = "dem-sweep: cannot execute dem-run\n";
+      if (::write(STDERR_FILENO, msg, sizeof msg - 1) < 0) {
+      }
+      ::_exit(127);
+    }
+    ::close(fd);
+    if (pid < 0) {
+      mark(hash, "pending", std::nullopt, std::string("fork: ") + std::strerror(errno), true);
+      return false;
+    }
+    Statement u(db_.handle(), "UPDATE jobs SET pid = ? WHERE hash = ?");
+    u.bind(1, static_cast<long long>(pid)).bind(2, hash);
+    u.run();
+    Worker w;
+    w.hash = hash;
+    w.scene_json = scene_json;
+    w.run_dir = dir;
+    w.resumed = resume;
+    live_[pid] = std::move(w);
+    return true;
+  }
+
+  // Sets a running job's state (never touches a job no longer 'running').
+  void mark(const std::string& hash, const std::string& state, std::optional<long long> exit_code,
+            const std::string& error, bool undo_claim = false) {
+    Statement u(db_.handle(),
+                "UPDATE jobs SET state = ?, exit_code = ?, error = ?, "
+                "finished = CASE WHEN ? = 'pending' THEN NULL ELSE "
+                "strftime('%Y-%m-%dT%H:%M:%SZ', 'now') END, "
+                "attempts = CASE WHEN ? THEN max(attempts - 1, 0) ELSE attempts END "
+                "WHERE hash = ? AND state = 'running'");
+    u.bind(1, state);
+    if (exit_code) {
+      u.bind(2, *exit_code);
+    } else {
+      u.bind_null(2);
+    }
+    u.bind(3, error).bind(4, state).bind(5, static_cast<long long>(undo_claim)).bind(6, hash);
+    u.run();
+  }
+
+  long long attempts(const std::string& hash) {
+    Statement s(db_.handle(), "SELECT attempts FROM jobs WHERE hash = ?");
+    s.bind(1, hash);
+    return s.step() ? s.column_int(0) : 0;
+  }
+
+  // Reaps finished workers; true if any.
+  bool reap() {
+    bool any = false;
+    while (!live_.empty()) {
+      int status = 0;
+      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+      if (pid <= 0) break;
+      auto it = live_.find(pid);
+      if (it == live_.end()) continue;
+      Worker w = std::move(it->second);
+      live_.erase(it);
+      finish(w, status);
+      any = true;
+    }
+    return any;
+  }
+
+  void finish(const Worker& w, int status) {
+    const bool exited = WIFEXITED(status);
+    const long long code = exited ? WEXITSTATUS(status) : -static_cast<long long>(WTERMSIG(status));
+    if (exited && code == 0) {
+      try {
+        ingest_summary(db_, w.hash, w.scene_json, read_summary(w.run_dir));
+        ++finished_here_;
+      } catch (const SummaryError& e) {
+        mark(w.hash, "failed", 0, e.what());
+      }
+      return;
+    }
+    const std::string tail = log_tail(w.run_dir / "worker.log");
+    if (w.stopping) {
+      mark(w.hash, "pending", code, tail, /*undo_claim=*/true);
+      return;
+    }
+    if (w.cancelled) {
+      Statement u(db_.handle(),
+                  "UPDATE jobs SET exit_code = ?, error = 'cancelled while running' "
+                  "WHERE hash = ? AND state = 'cancelled'");
+      u.bind(1, code).bind(2, w.hash);
+      u.run();
+      return;
+    }
+    // A failed resume may be the checkpoint's fault: the next attempt starts afresh.
+    std::error_code ec;
+    if (w.resumed) fs::remove(w.run_dir / "checkpoint.h5", ec);
+    const bool deterministic = exited && (code == 2 || code == 3);
+    const bool retry = !deterministic && attempts(w.hash) < kMaxAttempts;
+    mark(w.hash, retry ? "pending" : "failed", code, tail);
+    ++finished_here_;
+  }
+
+  // Workers whose job is no longer 'running' (cancelled) are SIGTERMed.
+  void check_cancelled() {
+    Statement s(db_.handle(), "SELECT state FROM jobs WHERE hash = ?");
+    for (auto& [pid, w] : live_) {
+      if (w.cancelled) continue;
+      s.bind(1, w.hash);
+      const std::string state = s.step() ? s.column_text(0) : "";
+      s.reset();
+      if (state != "running") {
+        w.cancelled = true;
+        ::kill(pid, SIGTERM);
+      }
+    }
+  }
+
+  // SIGTERM every worker, wait up to 10 s, then SIGKILL the rest.
+  void stop_workers() {
+    for (auto& [pid, w] : live_) {
+      w.stopping = true;
+      ::kill(pid, SIGTERM);
+    }
+    const auto deadline = Clock::now() + std::chrono::seconds(10);
+    while (!live_.empty() && Clock::now() < deadline) {
+      reap();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    for (auto& [pid, w] : live_) ::kill(pid, SIGKILL);
+    while (!live_.empty()) {
+      int status = 0;
+      const pid_t pid = ::waitpid(-1, &status, 0);
+      if (pid < 0 && errno == EINTR) continue;
+      if (pid < 0) break;
+      auto it = live_.find(pid);
+      if (it == live_.end()) continue;
+      Worker w = std::move(it->second);
+      live_.erase(it);
+      finish(w, status);
+    }
+  }
+
+  const RunOptions& o_;
+  std::string dem_run_;
+  CampaignDb& db_;
+  std::string host_;
+  int workers_ = 1, threads_ = 1;
+  fs::path runs_root_;
+  bool tty_ = false;
+  std::map<pid_t, Worker> live_;
+  Clock::time_point start_, last_progress_{};
+  std::string last_line_;
+  long long finished_here_ = 0;
+};
+
+}  // namespace
+
+std::string find_dem_run(const std::string& explicit_path) {
+  if (!explicit_path.empty()) {
+    if (!is_executable(explicit_path)) {
+      throw std::runtime_error("--dem-run " + explicit_path + ": not an executable file");
+    }
+    return fs::absolute(explicit_path).string();
+  }
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    for (const fs::path& p :
+         {self.parent_path() / "dem-run",
+          (self.parent_path() / ".." / "core" / "dem-run").lexically_normal()}) {
+      if (is_executable(p)) return p.string();
+    }
+  }
+  if (const char* path = std::getenv("PATH")) {
+    std::stringstream dirs(path);
+    std::string dir;
+    while (std::getline(dirs, dir, ':')) {
+      if (!dir.empty() && is_executable(fs::path(dir) / "dem-run")) {
+        return fs::absolute(fs::path(dir) / "dem-run").string();
+      }
+    }
+  }
+  if (is_executable(GRANSWEEP_DEM_RUN_PATH)) return GRANSWEEP_DEM_RUN_PATH;
+  throw std::runtime_error(
+      "cannot find dem-run (not next to dem-sweep, nor in ../core, nor on PATH); give "
+      "--dem-run PATH");
+}
+
+bool campaign_exists(CampaignDb& db, long long campaign) {
+  Statement s(db.handle(), "SELECT 1 FROM campaigns WHERE id = ?");
+  s.bind(1, campaign);
+  return s.step();
+}
+
+int run_local(const RunOptions& options) {
+  const std::string dem_run = find_dem_run(options.dem_run);
+  std::error_code ec;
+  if (!fs::exists(options.db_path, ec)) {
+    std::cerr << "error: no database at \"" << options.db_path << "\"\n";
+    return 2;
+  }
+  RunnerLock lock;
+  long holder = 0;
+  if (!lock.acquire(options.db_path, &holder)) {
+    std::cerr << "dem-sweep: another runner (pid " << holder << ") is using " << options.db_path
+              << "; stop it or wait\n";
+    return 1;
+  }
+  CampaignDb db = CampaignDb::open(options.db_path);
+  if (options.campaign != 0 && !campaign_exists(db, options.campaign)) {
+    std::cerr << "error: --campaign " << options.campaign << ": no such campaign in "
+              << options.db_path << "\n";
+    return 2;
+  }
+  g_stop_signal = 0;
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: sleeps end early
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+  Runner runner(options, dem_run, db);
+  return runner.run();
+}
+
+std::size_t requeue_failed(CampaignDb& db, long long campaign) {
+  Transaction t(db);
+  Statement u(db.handle(), sql("UPDATE jobs SET state = 'pending', attempts = 0, "
+                               "error = NULL, exit_code = NULL "
+                               "WHERE state = 'failed' AND ")
+                               .c_str());
+  u.bind(1, campaign);
+  u.run();
+  const auto n = static_cast<std::size_t>(sqlite3_changes(db.handle()));
+  t.commit();
+  return n;
+}
+
+std::size_t cancel_campaign(CampaignDb& db, long long campaign) {
+  Transaction t(db);
+  Statement u(db.handle(), sql("UPDATE jobs SET state = 'cancelled' "
+                               "WHERE state IN ('pending', 'running') AND ")
+                               .c_str());
+  u.bind(1, campaign);
+  u.run();
+  const auto n = static_cast<std::size_t>(sqlite3_changes(db.handle()));
+  t.commit();
+  return n;
+}
+
+}  // namespace gransweep::runner

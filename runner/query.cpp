@@ -1,0 +1,303 @@
+#include "query.hpp"
+
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <set>
+
+#include "results_view.hpp"
+#include "where_parser.hpp"
+
+namespace gransweep::runner {
+namespace {
+
+[[noreturn]] void fail(sqlite3* db, const std::string& what) {
+  throw DbError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
+}
+
+class Stmt {
+ public:
+  Stmt(sqlite3* db, const std::string& sql) : db_(db) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK) {
+      fail(db, "cannot prepare \"" + sql + "\"");
+    }
+  }
+  ~Stmt() { sqlite3_finalize(stmt_); }
+  Stmt(const Stmt&) = delete;
+  Stmt& operator=(const Stmt&) = delete;
+  sqlite3_stmt* get() const { return stmt_; }
+  bool step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    fail(db_, std::string("cannot run \"") + sqlite3_sql(stmt_) + "\"");
+  }
+  void bind(int i, const WhereValue& v) {
+    int rc;
+    if (const auto* n = std::get_if<long long>(&v)) {
+      rc = sqlite3_bind_int64(stmt_, i, *n);
+    } else if (const auto* d = std::get_if<double>(&v)) {
+      rc = sqlite3_bind_double(stmt_, i, *d);
+    } else {
+      const auto& s = std::get<std::string>(v);
+      rc = sqlite3_bind_text(stmt_, i, s.data(), static_cast<int>(s.size()), SQLITE_TRANSIENT);
+    }
+    if (rc != SQLITE_OK) fail(db_, "cannot bind a parameter");
+  }
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+// True when the view exists and still compiles against the tables.
+bool view_usable(sqlite3* db) {
+  {
+    Stmt s(db, "SELECT 1 FROM sqlite_schema WHERE type = 'view' AND name = 'results_by_params'");
+    if (!s.step()) return false;
+  }
+  sqlite3_stmt* probe = nullptr;
+  const int rc =
+      sqlite3_prepare_v2(db, "SELECT * FROM results_by_params LIMIT 0", -1, &probe, nullptr);
+  sqlite3_finalize(probe);
+  return rc == SQLITE_OK;
+}
+
+// What the query reads from: the view, or the SELECT it would have.
+std::string source(sqlite3* db) {
+  if (view_usable(db)) return "results_by_params";
+  return "(" + results_view_select(db) + ") AS results_by_params";
+}
+
+std::string known_list(const std::vector<std::string>& known) {
+  std::string list;
+  for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+  return list;
+}
+
+std::string format_number(double d) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, d);
+  return std::string(buf, r.ptr);
+}
+
+std::string cell_text(const QueryCell& c) {
+  if (const auto* n = std::get_if<long long>(&c)) return std::to_string(*n);
+  if (const auto* d = std::get_if<double>(&c)) return format_number(*d);
+  if (const auto* s = std::get_if<std::string>(&c)) return *s;
+  return "";
+}
+
+bool is_number(const QueryCell& c) {
+  return std::holds_alternative<long long>(c) || std::holds_alternative<double>(c);
+}
+
+void rstrip_line(std::string& line) {
+  while (!line.empty() && line.back() == ' ') line.pop_back();
+}
+
+}  // namespace
+
+CampaignDb open_query_db(const std::string& path) {
+  return CampaignDb::open(path, /*read_only=*/true);
+}
+
+std::vector<std::string> query_columns(sqlite3* db) {
+  Stmt s(db, "SELECT * FROM " + source(db) + " LIMIT 0");
+  std::vector<std::string> out;
+  const int n = sqlite3_column_count(s.get());
+  for (int i = 0; i < n; ++i) out.emplace_back(sqlite3_column_name(s.get(), i));
+  return out;
+}
+
+std::vector<std::string> split_columns(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = list.find(',', start);
+    std::string name =
+        list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto first = name.find_first_not_of(" \t");
+    const auto last = name.find_last_not_of(" \t");
+    name = first == std::string::npos ? "" : name.substr(first, last - first + 1);
+    if (name.empty()) {
+      throw QueryError("--columns: an empty column name in \"" + list + "\"");
+    }
+    out.push_back(std::move(name));
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
+QueryResult run_query(sqlite3* db, const QueryOptions& options) {
+  const std::vector<std::string> known = query_columns(db);
+  QueryResult result;
+  result.columns = options.columns.empty() ? known : options.columns;
+  for (const std::string& c : result.columns) {
+    if (std::find(known.begin(), known.end(), c) == known.end()) {
+      throw QueryError("--columns: unknown column \"" + c +
+                       "\" (known columns: " + known_list(known) + ")");
+    }
+  }
+  if (options.campaign) {
+    Stmt s(db, "SELECT 1 FROM campaigns WHERE id = ?");
+    s.bind(1, WhereValue(*options.campaign));
+    if (!s.step()) {
+      throw QueryError("--campaign: no campaign " + std::to_string(*options.campaign) +
+                       " in the database");
+    }
+  }
+  WhereClause where;
+  if (options.where) {
+    try {
+      where = parse_where(*options.where, known);
+    } catch (const WhereError& e) {
+      std::string caret(e.position(), ' ');
+      throw QueryError("--where: " + std::string(e.what()) + "\n  " + *options.where + "\n  " +
+                       caret + "^");
+    }
+  }
+
+  std::string sql = "SELECT ";
+  for (std::size_t i = 0; i < result.columns.size(); ++i) {
+    sql += (i ? ", " : "") + sql_identifier(result.columns[i]);
+  }
+  sql += " FROM " + source(db);
+  std::vector<WhereValue> values;
+  std::string condition;
+  if (options.campaign) {
+    condition = "\"campaign_id\" = ?";
+    values.emplace_back(*options.campaign);
+  }
+  if (options.where) {
+    condition += (condition.empty() ? "(" : " AND (") + where.sql + ")";
+    values.insert(values.end(), where.values.begin(), where.values.end());
+  }
+  if (!condition.empty()) sql += " WHERE " + condition;
+  // Campaign, then the swept parameters (the columns between job_hash and the results
+  // columns), then the job.
+  const std::vector<std::string> stats = results_columns(db);
+  const std::set<std::string> stat_set(stats.begin(), stats.end());
+  sql += " ORDER BY \"campaign_id\"";
+  for (const std::string& c : known) {
+    if (c != "campaign_id" && c != "job_hash" && !stat_set.count(c)) {
+      sql += ", " + sql_identifier(c);
+    }
+  }
+  sql += ", \"job_hash\"";
+
+  Stmt s(db, sql);
+  for (std::size_t i = 0; i < values.size(); ++i) s.bind(static_cast<int>(i + 1), values[i]);
+  const int n = static_cast<int>(result.columns.size());
+  while (s.step()) {
+    std::vector<QueryCell> row;
+    row.reserve(result.columns.size());
+    for (int i = 0; i < n; ++i) {
+      switch (sqlite3_column_type(s.get(), i)) {
+        case SQLITE_INTEGER:
+          row.emplace_back(static_cast<long long>(sqlite3_column_int64(s.get(), i)));
+          break;
+        case SQLITE_FLOAT:
+          row.emplace_back(sqlite3_column_double(s.get(), i));
+          break;
+        case SQLITE_NULL:
+          row.emplace_back(std::monostate{});
+          break;
+        default: {
+          const auto* p = static_cast<const char*>(sqlite3_column_blob(s.get(), i));
+          const auto bytes = static_cast<std::size_t>(sqlite3_column_bytes(s.get(), i));
+          row.emplace_back(p ? std::string(p, bytes) : std::string());
+        }
+      }
+    }
+    result.rows.push_back(std::move(row));
+  }
+  return result;
+}
+
+void write_table(const QueryResult& result, std::ostream& out) {
+  const std::size_t n = result.columns.size();
+  std::vector<std::size_t> width(n);
+  std::vector<bool> numeric(n, false);
+  for (std::size_t c = 0; c < n; ++c) {
+    width[c] = result.columns[c].size();
+    bool any = false, all = true;
+    for (const auto& row : result.rows) {
+      width[c] = std::max(width[c], cell_text(row[c]).size());
+      if (std::holds_alternative<std::monostate>(row[c])) continue;
+      any = true;
+      all = all && is_number(row[c]);
+    }
+    numeric[c] = any && all;
+  }
+  auto pad = [](const std::string& text, std::size_t w, bool right) {
+    const std::string fill(w - std::min(w, text.size()), ' ');
+    return right ? fill + text : text + fill;
+  };
+  std::string header, rule;
+  for (std::size_t c = 0; c < n; ++c) {
+    header += (c ? "  " : "") + pad(result.columns[c], width[c], numeric[c]);
+    rule += (c ? "  " : "") + std::string(width[c], '-');
+  }
+  rstrip_line(header);
+  out << header << "\n" << rule << "\n";
+  for (const auto& row : result.rows) {
+    std::string line;
+    for (std::size_t c = 0; c < n; ++c) {
+      line += (c ? "  " : "") + pad(cell_text(row[c]), width[c], is_number(row[c]));
+    }
+    rstrip_line(line);
+    out << line << "\n";
+  }
+}
+
+void write_csv(const QueryResult& result, std::ostream& out) {
+  auto field = [](const std::string& text) {
+    if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+    std::string q = "\"";
+    for (char c : text) {
+      q += c;
+      if (c == '"') q += '"';
+    }
+    return q + "\"";
+  };
+  for (std::size_t c = 0; c < result.columns.size(); ++c) {
+    out << (c ? "," : "") << field(result.columns[c]);
+  }
+  out << "\n";
+  for (const auto& row : result.rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << field(cell_text(row[c]));
+    out << "\n";
+  }
+}
+
+void write_json(const QueryResult& result, std::ostream& out) {
+  if (result.rows.empty()) {
+    out << "[]\n";
+    return;
+  }
+  out << "[\n";
+  for (std::size_t r = 0; r < result.rows.size(); ++r) {
+    nlohmann::ordered_json object = nlohmann::ordered_json::object();
+    for (std::size_t c = 0; c < result.columns.size(); ++c) {
+      const QueryCell& cell = result.rows[r][c];
+      nlohmann::ordered_json& v = object[result.columns[c]];
+      if (const auto* n = std::get_if<long long>(&cell)) {
+        v = *n;
+      } else if (const auto* d = std::get_if<double>(&cell)) {
+        if (std::isfinite(*d)) v = *d;  // else null: JSON has no infinity
+      } else if (const auto* s = std::get_if<std::string>(&cell)) {
+        v = *s;
+      }
+    }
+    out << "  " << object.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace)
+        << (r + 1 < result.rows.size() ? ",\n" : "\n");
+  }
+  out << "]\n";
+}
+
+}  // namespace gransweep::runner

@@ -1,0 +1,59 @@
+// dem-sweep query: rows of results_by_params (results_view.hpp), filtered by campaign and
+// by a --where condition (where_parser.hpp), printed as an aligned table, CSV or JSON.
+#pragma once
+
+#include <iosfwd>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "campaign_db.hpp"
+
+struct sqlite3;
+
+namespace gransweep::runner {
+
+// Invalid query input (an unknown column, a bad --where, an unknown campaign): exit 2.
+class QueryError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct QueryOptions {
+  std::optional<long long> campaign;
+  std::optional<std::string> where;
+  std::vector<std::string> columns;  // empty: every column of results_by_params
+};
+
+using QueryCell = std::variant<std::monostate, long long, double, std::string>;
+
+struct QueryResult {
+  std::vector<std::string> columns;
+  std::vector<std::vector<QueryCell>> rows;
+};
+
+// The database opened read-only (a mode=ro URI with SQLITE_OPEN_READONLY): any write
+// through it fails. Throws DbError.
+CampaignDb open_query_db(const std::string& path);
+
+// The columns of results_by_params, in view order. A database whose view has not been
+// generated yet (no submit by a dem-sweep that makes it) is read through the same SELECT
+// the view would have, so a read-only query never needs to write.
+std::vector<std::string> query_columns(sqlite3* db);
+
+// "a,b , c" -> {"a", "b", "c"}; throws QueryError on an empty name.
+std::vector<std::string> split_columns(const std::string& list);
+
+// Rows ordered by campaign_id, then the swept parameters, then job_hash. Throws
+// QueryError (unknown column, --where error, unknown campaign) or DbError.
+QueryResult run_query(sqlite3* db, const QueryOptions& options);
+
+// Numbers in the shortest form that reads back exactly; NULL is an empty cell (table,
+// CSV) or null (JSON).
+void write_table(const QueryResult& result, std::ostream& out);  // aligned, with a header
+void write_csv(const QueryResult& result, std::ostream& out);    // header row, RFC 4180 quoting
+void write_json(const QueryResult& result, std::ostream& out);   // array of one object per row
+
+}  // namespace gransweep::runner

@@ -1,0 +1,75 @@
+#include "query_command.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+
+#include "query.hpp"
+
+namespace {
+
+using namespace gransweep::runner;
+
+struct QueryArgs {
+  std::string db;
+  long long campaign = 0;
+  std::string where;
+  std::string columns;
+  std::string format = "table";
+  CLI::Option* campaign_opt = nullptr;
+  CLI::Option* where_opt = nullptr;
+  CLI::Option* columns_opt = nullptr;
+};
+
+int run(const QueryArgs& args) {
+  try {
+    QueryOptions options;
+    if (*args.campaign_opt) options.campaign = args.campaign;
+    if (*args.where_opt) options.where = args.where;
+    if (*args.columns_opt) options.columns = split_columns(args.columns);
+    const CampaignDb db = open_query_db(args.db);
+    const QueryResult result = run_query(db.handle(), options);
+    if (args.format == "csv") {
+      write_csv(result, std::cout);
+    } else if (args.format == "json") {
+      write_json(result, std::cout);
+    } else {
+      write_table(result, std::cout);
+    }
+    std::cout.flush();
+    return std::cout ? 0 : 1;
+  } catch (const QueryError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace
+
+void add_query_command(CLI::App& app) {
+  auto args = std::make_shared<QueryArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "query", "print rows of results_by_params (read-only), filtered and as a table, CSV or JSON");
+  cmd->add_option("--db", args->db, "campaign database")->required();
+  args->campaign_opt = cmd->add_option("--campaign", args->campaign, "only this campaign's rows");
+  args->where_opt = cmd->add_option(
+      "--where", args->where,
+      "condition over the columns, e.g. \"contact.mu_p >= 0.4 and loading.shear_velocity < 1\" "
+      "(=, !=, <, <=, >, >=, IS [NOT] NULL, IN (...), AND, OR, NOT, parentheses)");
+  args->columns_opt =
+      cmd->add_option("--columns", args->columns, "comma-separated columns (default: all)");
+  cmd->add_option("--format", args->format, "table (default), csv or json")
+      ->check(CLI::IsMember({"table", "csv", "json"}));
+  // Runs once the whole command line is parsed; the exit code ends the process here, so
+  // main needs no other change.
+  cmd->callback([args] {
+    const int rc = run(*args);
+    std::cout.flush();
+    std::cerr.flush();
+    std::exit(rc);
+  });
+}

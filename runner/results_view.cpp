@@ -1,0 +1,143 @@
+#include "results_view.hpp"
+
+#include <sqlite3.h>
+
+#include <set>
+
+#include "campaign_db.hpp"
+
+namespace gransweep::runner {
+namespace {
+
+[[noreturn]] void fail(sqlite3* db, const std::string& what) {
+  throw DbError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
+}
+
+// Runs a query and collects its first column as text.
+std::vector<std::string> first_column(sqlite3* db, const char* sql) {
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v2(db, sql, -1, &stmt, nullptr) != SQLITE_OK) {
+    fail(db, std::string("cannot prepare \"") + sql + "\"");
+  }
+  std::vector<std::string> out;
+  int rc;
+  while ((rc = sqlite3_step(stmt)) == SQLITE_ROW) {
+    const auto* text = sqlite3_column_text(stmt, 0);
+    out.emplace_back(text ? reinterpret_cast<const char*>(text) : "");
+  }
+  sqlite3_finalize(stmt);
+  if (rc != SQLITE_DONE) fail(db, std::string("cannot run \"") + sql + "\"");
+  return out;
+}
+
+void exec(sqlite3* db, const std::string& sql) {
+  char* message = nullptr;
+  if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
+    std::string text = message ? message : sqlite3_errmsg(db);
+    sqlite3_free(message);
+    throw DbError("SQL error: " + text);
+  }
+}
+
+// The SQL expression reading a pointer's value from c.params_json. SQLite's JSON path
+// quotes an object label in double quotes without escapes, so a key holding '"' or '\'
+// is read through json_each instead.
+std::string param_expression(const std::string& pointer) {
+  if (pointer.find_first_of("\"\\") == std::string::npos) {
+    return "json_extract(c.params_json, " + sql_literal("$.\"" + pointer + "\"") + ")";
+  }
+  return "(SELECT p.value FROM json_each(c.params_json) p WHERE p.key = " + sql_literal(pointer) +
+         ")";
+}
+
+}  // namespace
+
+std::string sql_identifier(const std::string& name) {
+  std::string out = "\"";
+  for (char c : name) {
+    out += c;
+    if (c == '"') out += '"';
+  }
+  return out + "\"";
+}
+
+std::string sql_literal(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) {
+    out += c;
+    if (c == '\'') out += '\'';
+  }
+  return out + "'";
+}
+
+std::string param_column_name(const std::string& pointer) {
+  std::string out;
+  const std::size_t start = (!pointer.empty() && pointer[0] == '/') ? 1 : 0;
+  for (std::size_t i = start; i < pointer.size(); ++i) {
+    const char c = pointer[i];
+    if (c == '/') {
+      out += '.';
+    } else if (c == '~' && i + 1 < pointer.size() &&
+               (pointer[i + 1] == '1' || pointer[i + 1] == '0')) {
+      out += pointer[i + 1] == '1' ? '/' : '~';
+      ++i;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> results_columns(sqlite3* db) {
+  std::vector<std::string> out;
+  for (std::string& name :
+       first_column(db, "SELECT name FROM pragma_table_info('results') ORDER BY cid")) {
+    if (name != "job_hash" && name != "summary_json") out.push_back(std::move(name));
+  }
+  if (out.empty()) throw DbError("the database has no results table");
+  return out;
+}
+
+std::vector<ParamColumn> param_columns(sqlite3* db) {
+  std::set<std::string> taken = {"campaign_id", "job_hash"};
+  for (const std::string& name : results_columns(db)) taken.insert(name);
+  std::vector<ParamColumn> out;
+  for (std::string& pointer :
+       first_column(db,
+                    "SELECT DISTINCT p.key FROM campaign_jobs c, json_each(c.params_json) p "
+                    "WHERE json_type(c.params_json) = 'object' ORDER BY p.key")) {
+    std::string column = param_column_name(pointer);
+    if (column.empty() || !taken.insert(column).second) column = pointer;
+    out.push_back({std::move(pointer), std::move(column)});
+  }
+  return out;
+}
+
+std::string results_view_select(sqlite3* db) {
+  std::string sql = "SELECT c.campaign_id AS \"campaign_id\", c.job_hash AS \"job_hash\"";
+  for (const ParamColumn& p : param_columns(db)) {
+    sql += ",\n  " + param_expression(p.pointer) + " AS " + sql_identifier(p.column);
+  }
+  for (const std::string& name : results_columns(db)) {
+    sql += ",\n  r." + sql_identifier(name) + " AS " + sql_identifier(name);
+  }
+  sql +=
+      "\nFROM campaign_jobs c\n  JOIN jobs j ON j.hash = c.job_hash\n"
+      "  LEFT JOIN results r ON r.job_hash = c.job_hash\nWHERE j.state = 'done'";
+  return sql;
+}
+
+void refresh_results_view(sqlite3* db) {
+  const bool own_transaction = sqlite3_get_autocommit(db) != 0;
+  if (own_transaction) exec(db, "BEGIN IMMEDIATE");
+  try {
+    exec(db, "DROP VIEW IF EXISTS results_by_params;\nCREATE VIEW results_by_params AS\n" +
+                 results_view_select(db) + ";");
+    if (own_transaction) exec(db, "COMMIT");
+  } catch (...) {
+    if (own_transaction) sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+}  // namespace gransweep::runner
