@@ -25,9 +25,9 @@ target_link_libraries(gransweep_core PUBLIC Eigen3::Eigen nlohmann_json::nlohman
 # PUBLIC: h5_io.hpp includes <H5Cpp.h>.
 target_include_directories(gransweep_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(gransweep_core PUBLIC ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
-target_compile_definitions(gransweep_core PRIVATE
-  GRANSWEEP_VERSION="${GRANSWEEP_GIT_DESCRIBE}"
-  GRANSWEEP_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+# Only summary.cpp sees the version, so a new commit recompiles one file, not the kernel.
+set_source_files_properties(src/summary.cpp PROPERTIES COMPILE_DEFINITIONS
+  "GRANSWEEP_VERSION=\"${GRANSWEEP_GIT_DESCRIBE}\";GRANSWEEP_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\"")
 
 add_executable(dem-run apps/dem_run.cpp)
 target_link_libraries(dem-run PRIVATE gransweep_core CLI11::CLI11)

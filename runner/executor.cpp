@@ -240,7 +240,10 @@ class Runner {
     auto c = counts();
     std::ostringstream line;
     line << "done " << c["done"] << " / running " << c["running"] << " / failed " << c["failed"]
-         << " / pending " << c["pending"] << ", ETA ";
+         << " / pending " << c["pending"];
+    // Off a terminal, a new line only when the counts change (not for every ETA tick).
+    const std::string counts_text = line.str();
+    line << ", ETA ";
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     const long long left = c["pending"] + c["running"];
     if (left == 0) {
@@ -256,10 +259,10 @@ class Runner {
     last_progress_ = now;
     if (tty_) {
       std::cerr << "\r" << text << "\033[K" << (final ? "\n" : "") << std::flush;
-    } else if (text != last_line_ || final) {
+    } else if (counts_text != last_line_ || final) {
       std::cerr << text << "\n" << std::flush;
     }
-    last_line_ = text;
+    last_line_ = counts_text;
   }
 
   // Claims up to n pending jobs (one transaction) and starts their workers.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <set>
@@ -90,6 +91,16 @@ std::string cell_text(const QueryCell& c) {
   if (const auto* d = std::get_if<double>(&c)) return format_number(*d);
   if (const auto* s = std::get_if<std::string>(&c)) return *s;
   return "";
+}
+
+// Tables are read by people: four significant digits (csv and json stay exact).
+std::string table_cell_text(const QueryCell& c) {
+  if (const auto* d = std::get_if<double>(&c)) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", *d);
+    return buf;
+  }
+  return cell_text(c);
 }
 
 bool is_number(const QueryCell& c) {
@@ -227,7 +238,7 @@ void write_table(const QueryResult& result, std::ostream& out) {
     width[c] = result.columns[c].size();
     bool any = false, all = true;
     for (const auto& row : result.rows) {
-      width[c] = std::max(width[c], cell_text(row[c]).size());
+      width[c] = std::max(width[c], table_cell_text(row[c]).size());
       if (std::holds_alternative<std::monostate>(row[c])) continue;
       any = true;
       all = all && is_number(row[c]);
@@ -248,7 +259,7 @@ void write_table(const QueryResult& result, std::ostream& out) {
   for (const auto& row : result.rows) {
     std::string line;
     for (std::size_t c = 0; c < n; ++c) {
-      line += (c ? "  " : "") + pad(cell_text(row[c]), width[c], is_number(row[c]));
+      line += (c ? "  " : "") + pad(table_cell_text(row[c]), width[c], is_number(row[c]));
     }
     rstrip_line(line);
     out << line << "\n";

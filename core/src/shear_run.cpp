@@ -362,7 +362,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
                 {"h0_m", drv.driver().h0},
                 {"area_m2", sys->box().size[0] * sys->box().size[2]},
                 {"dt_s", dt},
-                {"code_version", GRANSWEEP_VERSION}});
+                {"code_version", provenance_json()["code_version"]}});
 
   nlohmann::json summary = out.statistics(scene, drv.driver().h0, drv.amplitude());
   summary["kind"] = "simple_shear";

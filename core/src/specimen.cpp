@@ -98,7 +98,8 @@ double PlatenServo::velocity(double measured_stress, std::size_t platen_contacts
 PlatenServo make_servo(const Scene& scene, const Box& box, const Particles& particles, double dt) {
   double mass = 0;
   for (double m : particles.m) mass += m;
-  const double contact_time = std::sqrt(mass / static_cast<double>(particles.size()) / scene.contact.kn);
+  const double contact_time =
+      std::sqrt(mass / static_cast<double>(particles.size()) / scene.contact.kn);
   PlatenServo s;
   s.target_stress = scene.loading.normal_stress_kpa * 1e3;
   s.area = box.size[0] * box.size[2];
