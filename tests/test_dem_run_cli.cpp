@@ -149,6 +149,19 @@ TEST(DemRunCli, PrepareOnlyWritesTheSpecimenAndASpecimenSummary) {
   const auto errors = gransweep::validate_against_schema(summary, schema.c_str());
   EXPECT_TRUE(errors.empty()) << errors.front();
   EXPECT_FALSE(fs::exists(dir / "run/series.h5"));  // nothing sheared
+
+  // The shear phase's settings do not change the specimen, so a sweep over them shears
+  // one and the same specimen.
+  nlohmann::json other = scene;
+  other["contact"] = {{"mu_p", 0.8}, {"mu_r", 0.0}};
+  other["loading"] = {{"shear_velocity", 2.0}};
+  const Outcome o2 = dem_run(write_scene(dir, other).string() + " --out " +
+                                 (dir / "run2").string() + " --prepare-only --quiet",
+                             dir);
+  ASSERT_EQ(o2.exit_code, 0) << o2.err;
+  const std::string diff =
+      "h5diff " + (dir / "run/specimen.h5").string() + " " + (dir / "run2/specimen.h5").string();
+  EXPECT_EQ(std::system(diff.c_str()), 0);
 }
 
 }  // namespace

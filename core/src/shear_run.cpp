@@ -96,9 +96,12 @@ Particles smallest_particle(const Scene& scene, const ContactParams&) {
   return p;
 }
 
-double preparation_dt(const Scene& scene, double shear_dt, const Particles& probe) {
+// The preparation's step depends on the preparation's own contact law only, so that
+// scenes differing in the shear phase (mu_p, mu_r, velocity) prepare the very same
+// specimen.
+double preparation_dt(const Scene& scene, const Particles& probe) {
   const StableStep s = estimate_stable_step(preparation_contact(scene), probe);
-  return std::min(shear_dt, scene.time.dt_safety * s.dt);
+  return scene.time.dt ? std::min(*scene.time.dt, s.dt) : scene.time.dt_safety * s.dt;
 }
 
 class ShearDriver {
@@ -108,7 +111,8 @@ class ShearDriver {
       : scene_(scene), dir_(dir), dt_(dt), sys_(sys), d_(d), series_(std::move(series)) {
     const Box& box = sys_.box();
     area_ = box.size[0] * box.size[2];
-    servo_ = make_servo(scene, box, sys_.particles(), dt);
+    servo_ = make_servo(scene, box, sys_.particles(), dt,
+                        std::max(1.0, 10.0 * scene.loading.shear_velocity));
     const Loading& L = scene.loading;
     amplitude_ = L.strain_amplitude * d_.h0;
     total_travel_ = (L.mode == "cyclic" ? 4.0 * amplitude_ * L.cycles : L.max_strain * d_.h0);
@@ -310,7 +314,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
         if (progress) progress(phase, f, 0.0);
       };
       PreparedSpecimen prepared =
-          prepare_specimen(scene, preparation_dt(scene, dt, probe), prep_progress);
+          prepare_specimen(scene, preparation_dt(scene, probe), prep_progress);
       state = std::move(prepared.state);
       specimen_info = prepared.info;
       write_specimen(dir + "/specimen.h5", state, specimen_info);
@@ -396,8 +400,8 @@ nlohmann::json prepare_specimen_only(const Scene& scene, const std::string& dir,
                                      const RunProgress& progress) {
   fs::create_directories(dir);
   const Particles probe = smallest_particle(scene, scene.contact);
-  const TimeStep ts = resolve_time_step(scene, probe);
-  const double dt = preparation_dt(scene, ts.dt, probe);
+  resolve_time_step(scene, probe);  // refuses a shear dt above the stable step, as a run would
+  const double dt = preparation_dt(scene, probe);
   const auto start = Clock::now();
   PreparedSpecimen prepared = prepare_specimen(scene, dt, [&](const std::string& phase, double f) {
     if (progress) progress(phase, f, 0.0);

@@ -95,7 +95,8 @@ double PlatenServo::velocity(double measured_stress, std::size_t platen_contacts
   return std::clamp(v, -max_speed, max_speed);
 }
 
-PlatenServo make_servo(const Scene& scene, const Box& box, const Particles& particles, double dt) {
+PlatenServo make_servo(const Scene& scene, const Box& box, const Particles& particles, double dt,
+                       double max_speed) {
   double mass = 0;
   for (double m : particles.m) mass += m;
   const double contact_time =
@@ -105,7 +106,7 @@ PlatenServo make_servo(const Scene& scene, const Box& box, const Particles& part
   s.area = box.size[0] * box.size[2];
   s.gain_per_step = std::min(0.5, scene.numerics.servo_gain * dt / contact_time);
   s.stiffness = scene.contact.kn;
-  s.max_speed = std::max(1.0, 10.0 * scene.loading.shear_velocity);
+  s.max_speed = max_speed;
   return s;
 }
 
@@ -184,7 +185,9 @@ PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProg
     if (y > height - cut) group[p] = static_cast<std::uint8_t>(Group::kTopPlaten);
   }
   sys.open_axis_with_platens(1, group);
-  const PlatenServo servo = make_servo(scene, sys.box(), sys.particles(), dt);
+  // Settling speed cap independent of the shear velocity: preparation must not depend
+  // on the shear phase's settings.
+  const PlatenServo servo = make_servo(scene, sys.box(), sys.particles(), dt, 1.0);
   std::size_t platen_contacts = 0;
   for (steps = 0; steps < prep.max_steps; ++steps) {
     const double sigma = sys.group_force(Group::kTopPlaten)[1] / servo.area;

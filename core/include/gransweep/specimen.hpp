@@ -56,6 +56,7 @@ struct PlatenServo {
   double max_speed;      // m/s
   double velocity(double measured_stress, std::size_t platen_contacts, double dt) const;
 };
-PlatenServo make_servo(const Scene& scene, const Box& box, const Particles& particles, double dt);
+PlatenServo make_servo(const Scene& scene, const Box& box, const Particles& particles, double dt,
+                       double max_speed);
 
 }  // namespace gransweep
