@@ -199,8 +199,17 @@ SubmitCounts CampaignDb::submit(const Sweep& sweep, bool rerun_stale) {
   }
 
   Statement insert_job(db_,
-                       "INSERT OR IGNORE INTO jobs(hash, scene_json, state, attempts) "
-                       "VALUES (?, ?, 'pending', 0)");
+                       "INSERT OR IGNORE INTO jobs(hash, scene_json, state, attempts, role, "
+                       "depends_on) VALUES (?, ?, 'pending', 0, 'run', ?)");
+  Statement insert_specimen(db_,
+                            "INSERT OR IGNORE INTO jobs(hash, scene_json, state, attempts, role) "
+                            "VALUES (?, ?, 'pending', 0, 'specimen')");
+  // A shared specimen job already there: cancelled, or stale with rerun_stale, it is
+  // queued again like a run job (its run jobs wait for it).
+  Statement requeue_specimen(
+      db_,
+      "UPDATE jobs SET state = 'pending', error = NULL, exit_code = NULL WHERE hash = ? AND "
+      "(state = 'cancelled' OR (? AND state = 'done' AND coalesce(code_version, '') <> ?))");
   Statement job_state(db_, "SELECT state, code_version FROM jobs WHERE hash = ?");
   Statement requeue(db_,
                     "UPDATE jobs SET state = 'pending', error = NULL, exit_code = NULL "
@@ -210,7 +219,22 @@ SubmitCounts CampaignDb::submit(const Sweep& sweep, bool rerun_stale) {
                  "VALUES (?, ?, ?)");
   const std::string version = code_version();
   for (const SweepJob& job : sweep.jobs) {
+    if (!job.specimen_hash.empty()) {
+      insert_specimen.bind(1, job.specimen_hash).bind(2, job.specimen_text);
+      insert_specimen.run();
+      if (sqlite3_changes(db_) == 0) {
+        requeue_specimen.bind(1, job.specimen_hash)
+            .bind(2, static_cast<long long>(rerun_stale))
+            .bind(3, version);
+        requeue_specimen.run();
+      }
+    }
     insert_job.bind(1, job.hash).bind(2, job.scene_text);
+    if (job.specimen_hash.empty()) {
+      insert_job.bind_null(3);
+    } else {
+      insert_job.bind(3, job.specimen_hash);
+    }
     insert_job.run();
     if (sqlite3_changes(db_) == 1) {
       ++counts.fresh;

@@ -47,9 +47,12 @@ extern "C" void on_stop_signal(int sig) {
   g_stop_signal = sig;
 }
 
-// Jobs of the runner's scope: one campaign (?1 > 0) or all.
+// Jobs of the runner's scope: one campaign (?1 > 0) or all; a campaign's jobs include the
+// shared specimen jobs its run jobs depend on.
 const char* const kScope =
-    "(?1 = 0 OR hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign_id = ?1))";
+    "(?1 = 0 OR hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign_id = ?1) OR "
+    "hash IN (SELECT d.depends_on FROM jobs d JOIN campaign_jobs c ON c.job_hash = d.hash "
+    "WHERE c.campaign_id = ?1))";
 
 std::string sql(const std::string& head, const std::string& tail = "") {
   return head + kScope + tail;
@@ -116,10 +119,14 @@ std::string log_tail(const fs::path& log, std::size_t lines = 20) {
 }
 
 // The scene a worker runs: the job's scene, and for shear scenes a checkpoint at least
-// every minute unless the scene asks for another cadence than the default (10 min).
-std::string run_scene_text(const std::string& scene_json) {
+// every minute unless the scene asks for another cadence than the default (10 min). A
+// specimen job's scene is run as it is; a run job with a specimen job gets that job's
+// specimen.h5 as its specimen.file (specimen_file, absolute).
+std::string run_scene_text(const std::string& scene_json, bool specimen_job,
+                           const std::string& specimen_file) {
   nlohmann::json scene = nlohmann::json::parse(scene_json);
-  if (scene.value("kind", "") == "simple_shear") {
+  if (!specimen_file.empty()) scene["specimen"]["file"] = specimen_file;
+  if (!specimen_job && scene.value("kind", "") == "simple_shear") {
     nlohmann::json& out = scene["output"];
     if (!out.is_object()) out = nlohmann::json::object();
     if (!out.contains("checkpoint_every_minutes") || out["checkpoint_every_minutes"] == 10 ||
@@ -266,21 +273,40 @@ class Runner {
   }
 
   // Claims up to n pending jobs (one transaction) and starts their workers.
+  // A run job is claimable once its specimen job (if any) is done; specimen jobs come
+  // first. Pending run jobs whose specimen job failed fail too (cancelled: are cancelled).
   std::size_t claim_and_start(int n) {
     struct Claimed {
       std::string hash, scene;
       long long attempts;
+      bool specimen_job;
+      std::string depends_on;
     };
     std::vector<Claimed> claimed;
     {
       Transaction t(db_);
+      for (const char* dep_state : {"failed", "cancelled"}) {
+        Statement u(db_.handle(), sql("UPDATE jobs SET state = ?2, exit_code = NULL, "
+                                      "error = 'specimen job ' || depends_on || ' ' || ?2, "
+                                      "finished = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') "
+                                      "WHERE state = 'pending' AND depends_on IN "
+                                      "(SELECT hash FROM jobs WHERE state = ?2) AND ")
+                                      .c_str());
+        u.bind(1, o_.campaign).bind(2, std::string(dep_state));
+        u.run();
+      }
       {
         Statement s(db_.handle(),
-                    sql("SELECT hash, scene_json, attempts FROM jobs WHERE state = 'pending' AND ",
-                        " ORDER BY rowid LIMIT ?2")
+                    sql("SELECT hash, scene_json, attempts, role, depends_on FROM jobs "
+                        "WHERE state = 'pending' AND (depends_on IS NULL OR depends_on IN "
+                        "(SELECT hash FROM jobs WHERE state = 'done')) AND ",
+                        " ORDER BY role = 'specimen' DESC, rowid LIMIT ?2")
                         .c_str());
         s.bind(1, o_.campaign).bind(2, static_cast<long long>(n));
-        while (s.step()) claimed.push_back({s.column_text(0), s.column_text(1), s.column_int(2)});
+        while (s.step()) {
+          claimed.push_back({s.column_text(0), s.column_text(1), s.column_int(2),
+                             s.column_text(3) == "specimen", s.column_text(4)});
+        }
       }
       Statement u(db_.handle(),
                   "UPDATE jobs SET state = 'running', attempts = attempts + 1, pid = NULL, "
@@ -294,14 +320,15 @@ class Runner {
     }
     std::size_t started = 0;
     for (const Claimed& c : claimed) {
-      if (start(c.hash, c.scene, c.attempts + 1)) ++started;
+      if (start(c.hash, c.scene, c.attempts + 1, c.specimen_job, c.depends_on)) ++started;
     }
     return started;
   }
 
   // Starts the worker of a claimed job; false when the job needed none (its run dir held
   // a result already, now ingested) or could not be started (then it failed).
-  bool start(const std::string& hash, const std::string& scene_json, long long attempt) {
+  bool start(const std::string& hash, const std::string& scene_json, long long attempt,
+             bool specimen_job, const std::string& depends_on) {
     const fs::path dir = runs_root_ / hash;
     std::error_code ec;
     fs::create_directories(dir, ec);
@@ -328,12 +355,16 @@ class Runner {
       args.insert(args.end(), {"--resume", dir.string()});
     } else {
       try {
-        write_file_atomically((dir / "scene.json").string(), run_scene_text(scene_json));
+        const std::string specimen_file =
+            depends_on.empty() ? std::string() : (runs_root_ / depends_on / "specimen.h5").string();
+        write_file_atomically((dir / "scene.json").string(),
+                              run_scene_text(scene_json, specimen_job, specimen_file));
       } catch (const std::exception& e) {
         mark(hash, "failed", std::nullopt, std::string("cannot write scene.json: ") + e.what());
         return false;
       }
       args.insert(args.end(), {(dir / "scene.json").string(), "--out", dir.string()});
+      if (specimen_job) args.push_back("--prepare-only");
     }
     args.insert(args.end(), {"--quiet", "--threads", std::to_string(threads_)});
 
@@ -606,11 +637,16 @@ std::size_t requeue_failed(CampaignDb& db, long long campaign) {
 std::size_t cancel_campaign(CampaignDb& db, long long campaign) {
   Transaction t(db);
   Statement u(db.handle(), sql("UPDATE jobs SET state = 'cancelled' "
-                               "WHERE state IN ('pending', 'running') AND ")
+                               "WHERE state IN ('pending', 'running') AND role = 'run' AND ")
                                .c_str());
   u.bind(1, campaign);
   u.run();
   const auto n = static_cast<std::size_t>(sqlite3_changes(db.handle()));
+  // Specimen jobs no pending or running run job (of any campaign) waits for any more.
+  db.exec(
+      "UPDATE jobs SET state = 'cancelled' WHERE role = 'specimen' AND "
+      "state IN ('pending', 'running') AND NOT EXISTS (SELECT 1 FROM jobs d WHERE "
+      "d.depends_on = jobs.hash AND d.state IN ('pending', 'running'))");
   t.commit();
   return n;
 }

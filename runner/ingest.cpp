@@ -81,8 +81,11 @@ void ingest_summary(CampaignDb& db, const std::string& job_hash, const std::stri
   }
   const std::string version = string_at(s, "provenance", "code_version");
 
+  // A specimen job (dem-run --prepare-only) has no results row: it only becomes done.
+  const bool specimen_job = s.value("kind", "") == "specimen";
+
   Transaction t(db);
-  {
+  if (!specimen_job) {
     const std::string sql = "INSERT OR REPLACE INTO results(" + cols + ") VALUES (" + marks + ")";
     Statement insert(db.handle(), sql.c_str());
     for (std::size_t i = 0; i < columns.size(); ++i) {

@@ -111,6 +111,20 @@ Json resolved_scene_json(const Scene& scene) {
   return scene.kind == "simple_shear" ? shear_json(scene) : free_json(scene);
 }
 
+Json preparation_scene_json(const Scene& scene) {
+  if (scene.kind != "simple_shear" || !scene.specimen.file.empty()) return nullptr;
+  Scene prep = scene;
+  prep.contact.mu_p = scene.specimen.preparation.mu_p;
+  prep.contact.mu_r = scene.specimen.preparation.mu_r;
+  prep.contact.mu_tw = scene.specimen.preparation.mu_r;
+  prep.loading = Loading{};
+  prep.loading.normal_stress_kpa = scene.loading.normal_stress_kpa;
+  prep.output = OutputControl{};
+  Json out = shear_json(prep);
+  out.erase("output");
+  return out;
+}
+
 std::string canonical_scene_text(const Scene& scene) {
   return resolved_scene_json(scene).dump();
 }

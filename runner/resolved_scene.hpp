@@ -24,4 +24,12 @@ std::string canonical_scene_text(const Scene& scene);
 // SHA-256 (hex) of canonical_scene_text(scene).
 std::string scene_hash(const Scene& scene);
 
+// The preparation scene of a simple_shear scene without specimen.file: the resolved
+// scene with everything the specimen preparation does not read normalised, so shear
+// scenes that prepare the same specimen share it (dem-sweep's specimen jobs, run with
+// dem-run --prepare-only). contact.mu_p/mu_r/mu_tw become the preparation's friction
+// (as preparation_contact does), loading keeps only normal_stress_kpa (the rest at
+// defaults) and output is left out. Empty (null) for any other scene.
+nlohmann::json preparation_scene_json(const Scene& scene);
+
 }  // namespace gransweep::runner

@@ -123,7 +123,7 @@ std::string results_view_select(sqlite3* db) {
   }
   sql +=
       "\nFROM campaign_jobs c\n  JOIN jobs j ON j.hash = c.job_hash\n"
-      "  LEFT JOIN results r ON r.job_hash = c.job_hash\nWHERE j.state = 'done'";
+      "  LEFT JOIN results r ON r.job_hash = c.job_hash\nWHERE j.state = 'done' AND j.role = 'run'";
   return sql;
 }
 

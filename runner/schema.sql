@@ -12,10 +12,16 @@ CREATE TABLE campaigns (
   code_version TEXT NOT NULL          -- git describe of the dem-sweep that submitted it
 );
 
--- One row per distinct scene, shared by every campaign that contains it.
+-- One row per distinct scene, shared by every campaign that contains it. role 'run' is
+-- a job of a campaign (campaign_jobs); role 'specimen' the shared preparation of
+-- simple_shear run jobs that prepare the same specimen (scene_json: the preparation
+-- scene, run with dem-run --prepare-only, no results row), not in campaign_jobs: the
+-- run jobs name it in depends_on and become claimable once it is done.
 CREATE TABLE jobs (
   hash         TEXT PRIMARY KEY,      -- SHA-256 of scene_json
   scene_json   TEXT NOT NULL,         -- canonical resolved scene (every default filled in)
+  role         TEXT NOT NULL DEFAULT 'run' CHECK (role IN ('run', 'specimen')),
+  depends_on   TEXT REFERENCES jobs(hash),  -- the specimen job a run job waits for
   state        TEXT NOT NULL DEFAULT 'pending'
                CHECK (state IN ('pending', 'running', 'done', 'failed', 'cancelled')),
   attempts     INTEGER NOT NULL DEFAULT 0,
@@ -102,6 +108,7 @@ CREATE TABLE provenance (
 -- when a database has no (usable) view yet.
 
 CREATE INDEX jobs_by_state ON jobs(state);
+CREATE INDEX jobs_by_dependency ON jobs(depends_on);
 CREATE INDEX campaign_jobs_by_job ON campaign_jobs(job_hash);
 
 PRAGMA user_version = 1;

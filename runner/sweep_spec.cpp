@@ -421,6 +421,10 @@ Sweep load_sweep_text(const std::string& text, const std::string& spec_dir_text)
           SweepJob job;
           job.scene_text = canonical_scene_text(resolved);
           job.hash = sha256_hex(job.scene_text);
+          if (const Json prep = preparation_scene_json(resolved); !prep.is_null()) {
+            job.specimen_text = prep.dump();
+            job.specimen_hash = sha256_hex(job.specimen_text);
+          }
           job.params = Json::object();
           for (const Setting& s : settings)
             job.params[s.axis->pointer] = (*s.axis->values)[s.index];

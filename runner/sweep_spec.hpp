@@ -20,6 +20,10 @@ struct SweepJob {
   std::string hash;        // SHA-256 of scene_text
   std::string scene_text;  // canonical resolved scene (resolved_scene.hpp)
   nlohmann::json params;   // scene pointer -> value set by the grid, zip and repeats
+  // The shared specimen job this (simple_shear, no specimen.file) job waits for: the
+  // preparation scene (preparation_scene_json, compact) and its SHA-256; empty otherwise.
+  std::string specimen_hash;
+  std::string specimen_text;
 };
 
 struct Sweep {

@@ -18,3 +18,7 @@ target_sources(gransweep_runner_tests PRIVATE test_query.cpp test_query_where.cp
 # dem-sweep run, retry, cancel: real dem-sweep and dem-run processes.
 target_sources(gransweep_runner_tests PRIVATE test_run.cpp)
 add_dependencies(gransweep_runner_tests dem-run)
+
+# Shared specimen jobs: one preparation for the shear jobs that prepare the same specimen.
+target_sources(gransweep_runner_tests PRIVATE test_shared_specimen.cpp)
+target_compile_definitions(gransweep_runner_tests PRIVATE DEM_RUN_PATH="$<TARGET_FILE:dem-run>")

@@ -84,15 +84,15 @@ TEST(DemSweepSubmit, SubmitTwiceAddsNoDuplicateJobs) {
             "campaign 1: 6 jobs (0 new, 0 already done, 0 stale)");
 
   Db db(dir / "c.db");
-  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs"), 6);
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE role = 'run'"), 6);
   EXPECT_EQ(db.scalar("SELECT count(*) FROM campaigns"), 1);
   EXPECT_EQ(db.scalar("SELECT count(*) FROM campaign_jobs"), 6);
-  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE state = 'pending'"), 6);
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE role = 'run' AND state = 'pending'"), 6);
   EXPECT_EQ(db.scalar("PRAGMA user_version"), 1);
   EXPECT_EQ(db.text("PRAGMA journal_mode"), "wal");
   EXPECT_EQ(db.text("PRAGMA integrity_check"), "ok");
   // Each job's hash is the SHA-256 of its stored scene, and the campaign keeps the spec.
-  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE length(hash) = 64"), 6);
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE role = 'run' AND length(hash) = 64"), 6);
   EXPECT_EQ(db.text("SELECT name FROM campaigns"), "grid");
   EXPECT_EQ(db.text("SELECT code_version FROM campaigns"), gransweep::runner::code_version());
 }
@@ -116,8 +116,8 @@ TEST(DemSweepSubmit, OverlappingSpecReusesDoneJobs) {
   EXPECT_EQ(r.out.substr(0, r.out.find('\n')),
             "campaign 2: 2 jobs (1 new, 1 already done, 0 stale)");
   Db db(dir / "c.db");
-  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs"), 3);
-  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE state = 'done'"), 1);
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE role = 'run'"), 3);
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE role = 'run' AND state = 'done'"), 1);
   EXPECT_EQ(db.scalar("SELECT count(*) FROM campaign_jobs"), 4);
 }
 
@@ -139,7 +139,7 @@ TEST(DemSweepSubmit, StaleResultsAreReportedAndRerunOnlyWhenAsked) {
   EXPECT_NE(r.out.find("--rerun-stale"), std::string::npos) << r.out;
   {
     Db db(dir / "c.db");
-    EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE state = 'done'"), 1);
+    EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE role = 'run' AND state = 'done'"), 1);
   }
   auto st = dem_sweep("status --db " + quoted((dir / "c.db").string()), dir.path());
   ASSERT_EQ(st.exit_code, 0) << st.err;
@@ -148,7 +148,7 @@ TEST(DemSweepSubmit, StaleResultsAreReportedAndRerunOnlyWhenAsked) {
   r = dem_sweep(args + " --rerun-stale", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   Db db(dir / "c.db");
-  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE state = 'pending'"), 2);
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE role = 'run' AND state = 'pending'"), 2);
 }
 
 TEST(DemSweepSubmit, BadSpecsExit2NamingTheFieldAndLeaveTheDbUnchanged) {

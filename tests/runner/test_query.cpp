@@ -324,7 +324,7 @@ TEST_F(QueryTest, SqlInWhereIsRejectedAndTheDatabaseUnchanged) {
             "               ^\n");
   EXPECT_EQ(read_file(db_path()), before);
   Db db(db_path());
-  EXPECT_EQ(db.rows("SELECT count(*) FROM jobs"), Rows{"6"});
+  EXPECT_EQ(db.rows("SELECT count(*) FROM jobs WHERE role = 'run'"), Rows{"6"});
   EXPECT_EQ(db.rows("SELECT count(*) FROM results_by_params"), Rows{"2"});
   EXPECT_EQ(db.rows("PRAGMA integrity_check"), Rows{"ok"});
 }
@@ -386,7 +386,7 @@ TEST_F(QueryTest, ReadOnlyDatabase) {
   fs::permissions(db_path(), fs::perms::owner_write, fs::perm_options::add);
   EXPECT_EQ(read_file(db_path()), before);
   Db db(db_path());
-  EXPECT_EQ(db.rows("SELECT count(*) FROM jobs"), Rows{"6"});
+  EXPECT_EQ(db.rows("SELECT count(*) FROM jobs WHERE role = 'run'"), Rows{"6"});
 }
 
 TEST_F(QueryTest, DatabaseWithoutTheViewIsStillQueried) {

@@ -271,8 +271,8 @@ TEST(DemSweepRun, ShearJobAndResumeFromCheckpoint) {
   auto r = dem_sweep("run --db " + quoted(ref_db.string()) + " --workers 1 --quiet", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   Db d(ref_db);
-  ASSERT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE state = 'done'"), 1);
-  const std::string hash = d.text("SELECT hash FROM jobs");
+  ASSERT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE role = 'run' AND state = 'done'"), 1);
+  const std::string hash = d.text("SELECT hash FROM jobs WHERE role = 'run'");
   const fs::path run = runs_dir(ref_db) / hash;
   const json s = json::parse(read_file(run / "summary.json"));
   EXPECT_EQ(json::parse(read_file(run / "scene.json"))["output"]["checkpoint_every_minutes"], 1);
@@ -289,8 +289,9 @@ TEST(DemSweepRun, ShearJobAndResumeFromCheckpoint) {
   }
   EXPECT_EQ(d.text("SELECT regime" + where), s["regime"].get<std::string>());
   EXPECT_EQ(d.scalar("SELECT particles" + where), s["particles"].get<long long>());
-  EXPECT_EQ(d.scalar("SELECT seed FROM provenance"), 1);
-  EXPECT_EQ(d.text("SELECT host FROM provenance"), s["provenance"]["host"].get<std::string>());
+  EXPECT_EQ(d.scalar("SELECT seed FROM provenance WHERE job_hash = '" + hash + "'"), 1);
+  EXPECT_EQ(d.text("SELECT host FROM provenance WHERE job_hash = '" + hash + "'"),
+            s["provenance"]["host"].get<std::string>());
 
   // Kill the runner (its worker dies with it) once a checkpoint exists, then run again.
   const pid_t runner = spawn_dem_sweep(run_args(db, 1, {"--quiet"}), dir / "run.log");
@@ -308,7 +309,7 @@ TEST(DemSweepRun, ShearJobAndResumeFromCheckpoint) {
   const std::string log = read_file(runs_dir(db) / hash / "worker.log");
   EXPECT_NE(log.find("--resume " + (runs_dir(db) / hash).string()), std::string::npos) << log;
   Db resumed(db);
-  EXPECT_EQ(resumed.text("SELECT state || ' ' || attempts FROM jobs"), "done 1");
+  EXPECT_EQ(resumed.text("SELECT state || ' ' || attempts FROM jobs WHERE role = 'run'"), "done 1");
   EXPECT_EQ(results_by_hash(resumed), results_by_hash(d));
 }
 
@@ -471,6 +472,11 @@ TEST(DemSweepRun, SigtermStopsGracefully) {
   const auto deadline = Clock::now() + std::chrono::seconds(10);
   while (d.scalar("SELECT count(*) FROM jobs WHERE state = 'running' AND pid > 0") < 2 &&
          Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  // A claimed job's pid is recorded at fork; its /proc cmdline names dem-run only once
+  // execv has happened, so wait for both workers to be real dem-run processes.
+  while (dem_runs_mentioning(dir.path().string()).size() < 2 && Clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ASSERT_EQ(dem_runs_mentioning(dir.path().string()).size(), 2u);
