@@ -20,6 +20,7 @@
 
 namespace {
 
+using runner_test::Db;
 using runner_test::dem_sweep;
 using runner_test::quoted;
 using runner_test::read_file;
@@ -57,54 +58,6 @@ void submit(const fs::path& spec, const fs::path& db, const ScratchDir& dir) {
       dem_sweep("submit " + quoted(spec.string()) + " --db " + quoted(db.string()), dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
 }
-
-class Db {
- public:
-  explicit Db(const fs::path& path) {
-    EXPECT_EQ(sqlite3_open(path.string().c_str(), &db_), SQLITE_OK);
-    sqlite3_busy_timeout(db_, 5000);
-  }
-  ~Db() { sqlite3_close(db_); }
-  // Every row of a query, each column as text ("" for NULL).
-  std::vector<std::vector<std::string>> rows(const std::string& sql) {
-    sqlite3_stmt* s = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr), SQLITE_OK)
-        << sql << ": " << sqlite3_errmsg(db_);
-    std::vector<std::vector<std::string>> out;
-    while (s && sqlite3_step(s) == SQLITE_ROW) {
-      std::vector<std::string> row;
-      for (int i = 0; i < sqlite3_column_count(s); ++i) {
-        const auto* t = sqlite3_column_text(s, i);
-        row.push_back(t ? reinterpret_cast<const char*>(t) : "");
-      }
-      out.push_back(std::move(row));
-    }
-    sqlite3_finalize(s);
-    return out;
-  }
-  std::string text(const std::string& sql) {
-    auto r = rows(sql);
-    return r.empty() || r[0].empty() ? "" : r[0][0];
-  }
-  long long scalar(const std::string& sql) {
-    const std::string t = text(sql);
-    return t.empty() ? -1 : std::stoll(t);
-  }
-  double real(const std::string& sql) {
-    sqlite3_stmt* s = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sql;
-    double v = std::nan("");
-    if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_type(s, 0) != SQLITE_NULL) {
-      v = sqlite3_column_double(s, 0);
-    }
-    sqlite3_finalize(s);
-    return v;
-  }
-
- private:
-  sqlite3* db_ = nullptr;
-};
-
 // dem-sweep as a child process (stdout and stderr into files in dir).
 pid_t spawn_dem_sweep(const std::vector<std::string>& args, const fs::path& log) {
   std::vector<std::string> all = {DEM_SWEEP_PATH};

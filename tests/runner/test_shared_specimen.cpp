@@ -13,6 +13,7 @@
 
 namespace {
 
+using runner_test::Db;
 using runner_test::dem_sweep;
 using runner_test::quoted;
 using runner_test::read_file;
@@ -20,43 +21,6 @@ using runner_test::ScratchDir;
 using runner_test::write_file;
 namespace fs = std::filesystem;
 using json = nlohmann::json;
-
-class Db {
- public:
-  explicit Db(const fs::path& path) {
-    EXPECT_EQ(sqlite3_open(path.string().c_str(), &db_), SQLITE_OK);
-    sqlite3_busy_timeout(db_, 5000);
-  }
-  ~Db() { sqlite3_close(db_); }
-  std::vector<std::vector<std::string>> rows(const std::string& sql) {
-    sqlite3_stmt* s = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr), SQLITE_OK)
-        << sql << ": " << sqlite3_errmsg(db_);
-    std::vector<std::vector<std::string>> out;
-    while (s && sqlite3_step(s) == SQLITE_ROW) {
-      std::vector<std::string> row;
-      for (int i = 0; i < sqlite3_column_count(s); ++i) {
-        const auto* t = sqlite3_column_text(s, i);
-        row.push_back(t ? reinterpret_cast<const char*>(t) : "");
-      }
-      out.push_back(std::move(row));
-    }
-    sqlite3_finalize(s);
-    return out;
-  }
-  std::string text(const std::string& sql) {
-    auto r = rows(sql);
-    return r.empty() || r[0].empty() ? "" : r[0][0];
-  }
-  long long scalar(const std::string& sql) {
-    const std::string t = text(sql);
-    return t.empty() ? -1 : std::stoll(t);
-  }
-
- private:
-  sqlite3* db_ = nullptr;
-};
-
 const json kShearBase = json::parse(R"({"kind": "simple_shear", "specimen": {"scale": 0.03},
     "numerics": {"rotational_inertia_scale": 100},
     "loading": {"max_strain": 0.02, "steady_from": 0.005}})");
