@@ -190,6 +190,21 @@ TEST(DemSweepRun, FreeCampaignWithTwoWorkers) {
     EXPECT_EQ(json::parse(read_file(runs_dir(db) / hash / "scene.json")),
               json::parse(d.text("SELECT scene_json FROM jobs WHERE hash = '" + hash + "'")));
   }
+  // Every job is a row of results_by_params, with its swept value and its statistics.
+  const auto view = d.rows(
+      "SELECT job_hash, \"contact.mu_p\", energy_balance_error, steps "
+      "FROM results_by_params");
+  ASSERT_EQ(view.size(), 6u);
+  for (const auto& row : view) {
+    const json s = json::parse(read_file(runs_dir(db) / row[0] / "summary.json"));
+    const json scene = json::parse(read_file(runs_dir(db) / row[0] / "scene.json"));
+    // Doubles read as doubles: SQLite's text form of a REAL keeps only 15 digits.
+    const std::string where = " FROM results_by_params WHERE job_hash = '" + row[0] + "'";
+    EXPECT_EQ(d.real("SELECT \"contact.mu_p\"" + where), scene["contact"]["mu_p"].get<double>());
+    EXPECT_EQ(d.real("SELECT energy_balance_error" + where),
+              s["energy_balance_error"].get<double>());
+    EXPECT_EQ(std::stoll(row[3]), s["steps"].get<long long>());
+  }
   // A runner killed between a worker's exit and the ingest: the next one ingests the
   // summary already in the run dir instead of running the job again.
   const std::string first = d.text("SELECT hash FROM jobs ORDER BY hash LIMIT 1");
