@@ -11,6 +11,15 @@ endif()
 option(GRANSWEEP_WERROR "Treat warnings as errors" ON)
 option(GRANSWEEP_BUILD_TESTS "Build the GoogleTest suite" ON)
 
+# Instruction set of the build. x86-64-v3 (AVX2, FMA; Intel Haswell / AMD Zen and
+# later) runs the contact law about a third faster than the x86-64 baseline. Results
+# are bitwise reproducible for one binary (any thread count); another GRANSWEEP_ARCH
+# may round differently. Empty: the compiler's default target.
+set(GRANSWEEP_ARCH "x86-64-v3" CACHE STRING "-march for the whole build (empty: compiler default)")
+if(GRANSWEEP_ARCH)
+  add_compile_options(-march=${GRANSWEEP_ARCH})
+endif()
+
 add_compile_options(-Wall -Wextra)
 if(GRANSWEEP_WERROR)
   add_compile_options(-Werror)
@@ -35,6 +44,7 @@ endif()
 add_subdirectory(schemas)
 add_subdirectory(core)
 add_subdirectory(runner)
+add_subdirectory(bench)
 
 if(GRANSWEEP_BUILD_TESTS)
   enable_testing()

@@ -22,6 +22,10 @@ target_include_directories(gransweep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
                                           PRIVATE ${VALIJSON_INCLUDE_DIR})
 target_link_libraries(gransweep_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                                             OpenMP::OpenMP_CXX gransweep_schema_headers)
+# Eigen's small fixed-size expressions must inline into the contact loop; GCC's own
+# heuristics give up on them in a function that large and call them out of line.
+target_compile_definitions(gransweep_core PUBLIC
+  "EIGEN_STRONG_INLINE=inline __attribute__((always_inline))")
 # PUBLIC: h5_io.hpp includes <H5Cpp.h>.
 target_include_directories(gransweep_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(gransweep_core PUBLIC ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})

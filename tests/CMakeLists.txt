@@ -11,6 +11,7 @@ add_executable(gransweep_tests
   test_h5_io.cpp
   test_shear.cpp
   test_resume.cpp
+  test_gravity.cpp
 )
 target_link_libraries(gransweep_tests PRIVATE gransweep_core GTest::gtest_main)
 target_compile_definitions(gransweep_tests PRIVATE

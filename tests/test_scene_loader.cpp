@@ -150,8 +150,8 @@ TEST(SceneLoader, UnknownKeysAtTopLevelAndNested) {
   doc["contact"]["a/b~c"] = 1;  // RFC 6901 escaping in the pointer
   const auto lines = errors_of(doc);
   EXPECT_EQ(line_at(lines, "/colour"),
-            "/colour: unknown key (allowed: kind, box, density, contact, particles, specimen, "
-            "loading, numerics, time, output)");
+            "/colour: unknown key (allowed: kind, box, density, gravity, contact, particles, "
+            "specimen, loading, numerics, time, output)");
   EXPECT_EQ(line_at(lines, "/contact/mup"),
             "/contact/mup: unknown key (allowed: kn, ks, kr, ktw, er, mu_p, mu_r, mu_tw, "
             "damping)");

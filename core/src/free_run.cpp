@@ -46,7 +46,9 @@ System make_system(const Scene& scene, double dt) {
   Particles particles = make_particles(scene);
   const double r_min = *std::min_element(particles.r.begin(), particles.r.end());
   SystemConfig config{dt, scene.numerics.skin * r_min, scene.numerics.max_overlap};
-  return System(scene.box, std::move(particles), scene.contact, config);
+  System system(scene.box, std::move(particles), scene.contact, config);
+  system.set_gravity(scene.gravity);
+  return system;
 }
 
 nlohmann::json run_free_scene(const Scene& scene, const ProgressFn& progress) {

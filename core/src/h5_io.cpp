@@ -24,7 +24,8 @@ constexpr int kFormatVersion = 1;
 
 // Lossless means every field is in the file: these fail to compile when a field is added
 // to one of the structs, so that it gets added to the layout (and the test) too.
-static_assert(sizeof(EnergyLedger) == 20 * sizeof(double), "update for_each_ledger_field");
+static_assert(sizeof(EnergyLedger) == 21 * sizeof(double), "update for_each_ledger_field");
+// ContactState::sliding is not written: it is derived, and set again by the next step.
 static_assert(sizeof(ContactState) == 15 * sizeof(double), "update the contact datasets");
 static_assert(sizeof(Particles) == 10 * sizeof(std::vector<double>), "update G/particles");
 static_assert(sizeof(SystemState) == sizeof(Box) + sizeof(Particles) +
@@ -243,6 +244,7 @@ std::string read_string_dataset(const H5::Group& g, const std::string& name) {
 template <class L, class F1, class F4>
 void for_each_ledger_field(L& l, F1 scalar, F4 modes) {
   scalar("work_in", l.work_in);
+  scalar("work_gravity", l.work_gravity);
   scalar("kinetic_initial", l.kinetic_initial);
   scalar("kinetic_translational", l.kinetic_translational);
   scalar("kinetic_rotational", l.kinetic_rotational);
@@ -268,7 +270,12 @@ void write_ledger(const H5::Group& g, const EnergyLedger& l) {
 EnergyLedger read_ledger(const H5::Group& g) {
   EnergyLedger l;
   for_each_ledger_field(
-      l, [&](const char* n, double& v) { read_attr(g, n, &v); },
+      l,
+      [&](const char* n, double& v) {
+        // Files written before gravity existed have no work_gravity: it was zero.
+        if (std::string(n) == "work_gravity" && !g.attrExists(n)) return void(v = 0);
+        read_attr(g, n, &v);
+      },
       [&](const char* n, ModeEnergies& m) {
         double v[4];
         read_attr(g, n, v, 4);

@@ -94,7 +94,7 @@ void NeighborList::restore(std::vector<Contact> contacts, std::vector<Vec3> x_at
   contacts_ = std::move(contacts);
   x_at_build_ = std::move(x_at_build);
   builds_ = builds;
-  build_incidence(n_particles);
+  build_index(n_particles);
 }
 
 std::size_t NeighborList::rebuild(const Box& box, const Particles& particles,
@@ -172,24 +172,25 @@ std::size_t NeighborList::rebuild(const Box& box, const Particles& particles,
   }
   contacts_ = std::move(fresh);
   x_at_build_ = particles.x;
-  build_incidence(n);
+  build_index(n);
   ++builds_;
   return dropped_with_load;
 }
 
-void NeighborList::build_incidence(std::size_t n_particles) {
-  incidence_offset_.assign(n_particles + 1, 0);
+void NeighborList::build_index(std::size_t n_particles) {
+  row_offset_.assign(n_particles + 1, 0);
+  b_offset_.assign(n_particles + 1, 0);
   for (const auto& c : contacts_) {
-    ++incidence_offset_[c.i + 1];
-    ++incidence_offset_[c.j + 1];
+    ++row_offset_[c.i + 1];
+    ++b_offset_[c.j + 1];
   }
-  for (std::size_t p = 0; p < n_particles; ++p) incidence_offset_[p + 1] += incidence_offset_[p];
-  incidence_.resize(incidence_offset_.back());
-  std::vector<std::uint32_t> fill(incidence_offset_.begin(), incidence_offset_.end() - 1);
-  for (std::uint32_t c = 0; c < contacts_.size(); ++c) {
-    incidence_[fill[contacts_[c].i]++] = c << 1;
-    incidence_[fill[contacts_[c].j]++] = (c << 1) | 1u;
+  for (std::size_t p = 0; p < n_particles; ++p) {
+    row_offset_[p + 1] += row_offset_[p];
+    b_offset_[p + 1] += b_offset_[p];
   }
+  b_contacts_.resize(b_offset_.back());
+  std::vector<std::uint32_t> fill(b_offset_.begin(), b_offset_.end() - 1);
+  for (std::uint32_t c = 0; c < contacts_.size(); ++c) b_contacts_[fill[contacts_[c].j]++] = c;
 }
 
 }  // namespace gransweep

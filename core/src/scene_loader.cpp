@@ -163,6 +163,7 @@ Scene build(const Json& doc, const std::string& source_dir) {
     for (int k = 0; k < 3; ++k) s.box.periodic[k] = (*p)[k].get<bool>();
   }
   read(doc, "density", s.density);
+  read_vec3(doc, "gravity", s.gravity);
 
   const Json& contact = section(doc, "contact");
   ContactParams& c = s.contact;

@@ -27,6 +27,55 @@ ContactParams preparation_contact(const Scene& scene) {
   return c;
 }
 
+namespace {
+
+// Spreads the low 21 bits of v to every third bit (for a 63-bit Morton key).
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffull;
+  v = (v | v << 16) & 0x1f0000ff0000ffull;
+  v = (v | v << 8) & 0x100f00f00f00f00full;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ull;
+  v = (v | v << 2) & 0x1249249249249249ull;
+  return v;
+}
+
+// The particles renumbered along a Morton (Z-order) curve through cells of about one
+// large diameter, so that particles in contact are close in memory. In random order,
+// fetching the partner particle of a contact was the contact loop's largest cost.
+Particles in_spatial_order(const Particles& p, double cell) {
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(p.size());
+  for (std::uint32_t q = 0; q < p.size(); ++q) {
+    std::uint64_t key = 0;
+    for (int k = 0; k < 3; ++k) {
+      const auto c = static_cast<std::uint64_t>(std::max(0.0, std::floor(p.x[q][k] / cell)));
+      key |= spread_bits(c) << k;
+    }
+    keyed[q] = {key, q};
+  }
+  std::sort(keyed.begin(), keyed.end());  // ties broken by index: deterministic
+  Particles out;
+  auto take = [&](auto member) {
+    auto& to = out.*member;
+    const auto& from = p.*member;
+    to.resize(from.size());
+    for (std::size_t q = 0; q < keyed.size(); ++q) to[q] = from[keyed[q].second];
+  };
+  take(&Particles::x);
+  take(&Particles::v);
+  take(&Particles::w);
+  take(&Particles::f);
+  take(&Particles::t);
+  take(&Particles::r);
+  take(&Particles::m);
+  take(&Particles::inv_m);
+  take(&Particles::inertia);
+  take(&Particles::inv_inertia);
+  return out;
+}
+
+}  // namespace
+
 std::pair<Box, Particles> random_loose_packing(const Scene& scene) {
   const SpecimenSpec& spec = scene.specimen;
   std::vector<double> radii;
@@ -82,7 +131,7 @@ std::pair<Box, Particles> random_loose_packing(const Scene& scene) {
       break;
     }
   }
-  return {box, p};
+  return {box, in_spatial_order(p, cell)};
 }
 
 double PlatenServo::velocity(double measured_stress, std::size_t platen_contacts, double dt) const {
@@ -147,6 +196,7 @@ PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProg
   const SystemConfig config{dt, scene.numerics.skin * r_min, scene.numerics.max_overlap};
   System sys(box, std::move(particles), preparation_contact(scene), config);
   sys.set_local_damping(prep.local_damping);
+  sys.set_virial_tracking(true);  // the consolidation servo reads sigma_yy every step
   const std::uint64_t check_every = 100;
   // The layer settles under its real boundary for at least this long, even when the
   // periodic consolidation already left it in equilibrium.
@@ -184,6 +234,7 @@ PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProg
     if (y < cut) group[p] = static_cast<std::uint8_t>(Group::kBottomPlaten);
     if (y > height - cut) group[p] = static_cast<std::uint8_t>(Group::kTopPlaten);
   }
+  sys.set_virial_tracking(false);
   sys.open_axis_with_platens(1, group);
   // Settling speed cap independent of the shear velocity: preparation must not depend
   // on the shear phase's settings.
@@ -217,6 +268,7 @@ PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProg
     solid += 4.0 / 3.0 * M_PI * std::pow(state.particles.r[p], 3);
   nlohmann::json info = {
       {"particles", group.size()},
+      {"preparation_version", kPreparationVersion},
       {"platen_particles",
        std::count_if(group.begin(), group.end(), [](auto g) { return g != 0; })},
       {"box_x", state.box.size[0]},

@@ -26,6 +26,7 @@ nlohmann::json vec_json(const Vec3& v) {
 
 nlohmann::json energy_json(const EnergyLedger& l) {
   return {{"work_in", l.work_in},
+          {"work_gravity", l.work_gravity},
           {"kinetic_initial", l.kinetic_initial},
           {"kinetic", l.kinetic()},
           {"kinetic_translational", l.kinetic_translational},

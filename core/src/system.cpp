@@ -1,9 +1,12 @@
 #include "gransweep/system.hpp"
 
 #include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "gransweep/contact_law.hpp"
 #include "gransweep/errors.hpp"
@@ -12,8 +15,28 @@
 namespace gransweep {
 namespace {
 
-constexpr std::size_t kContactChunk = 512;
+// Particles per chunk of the contact loop (rows of the pair list): the unit of work
+// and of the fixed-order energy sums.
+constexpr std::int64_t kRowChunk = 256;
 constexpr std::size_t kParticleChunk = 1024;
+
+// Adds the time since the last mark to one phase's total (only while timing is on).
+class PhaseClock {
+ public:
+  explicit PhaseClock(bool on) : on_(on) {
+    if (on_) last_ = std::chrono::steady_clock::now();
+  }
+  void mark(double& total) {
+    if (!on_) return;
+    const auto now = std::chrono::steady_clock::now();
+    total += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  bool on_;
+  std::chrono::steady_clock::time_point last_;
+};
 
 }  // namespace
 
@@ -66,17 +89,23 @@ SystemState System::export_state() const {
 
 void System::select_kernel() {
   // Dispatch once to the instantiation holding exactly the effects this scene uses.
-  const bool r = contact_.rolling_acts(), t = contact_.twisting_acts(), d = contact_.damping_acts();
-  using K = void (System::*)(double);
-  const K table[2][2][2] = {{{&System::compute_contacts<Effects<false, false, false>>,
-                              &System::compute_contacts<Effects<false, false, true>>},
-                             {&System::compute_contacts<Effects<false, true, false>>,
-                              &System::compute_contacts<Effects<false, true, true>>}},
-                            {{&System::compute_contacts<Effects<true, false, false>>,
-                              &System::compute_contacts<Effects<true, false, true>>},
-                             {&System::compute_contacts<Effects<true, true, false>>,
-                              &System::compute_contacts<Effects<true, true, true>>}}};
-  contact_kernel_ = table[r][t][d];
+  using Kernel = void (System::*)(double);
+  static constexpr auto table = []<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array<Kernel, sizeof...(I)>{&System::compute_contacts<
+        Effects<((I >> 4) & 1) != 0, ((I >> 3) & 1) != 0, ((I >> 2) & 1) != 0, ((I >> 1) & 1) != 0>,
+        (I & 1) != 0>...};
+  }
+  (std::make_index_sequence<32>{});
+  const unsigned index = (contact_.rolling_acts() ? 16u : 0u) |
+                         (contact_.twisting_acts() ? 8u : 0u) |
+                         (contact_.damping_acts() ? 4u : 0u) | (config_.energy_ledger ? 2u : 0u) |
+                         (track_virial_ ? 1u : 0u);
+  contact_kernel_ = table[index];
+}
+
+void System::set_virial_tracking(bool on) {
+  track_virial_ = on;
+  select_kernel();
 }
 
 void System::index_groups() {
@@ -99,6 +128,11 @@ void System::open_axis_with_platens(int axis, std::vector<std::uint8_t> group) {
   // list; every other contact keeps its history.
   neighbors_.rebuild(box_, particles_, &group_);
   restart_phase();
+}
+
+void System::set_gravity(const Vec3& g) {
+  gravity_ = g;
+  has_gravity_ = g != Vec3::Zero();
 }
 
 void System::set_group_velocity(Group g, const Vec3& v) {
@@ -132,9 +166,17 @@ double System::platen_power_sum() const {
 
 void System::step() {
   const double dt = config_.dt;
-  kick(0.5 * dt);
-  drift();
+  PhaseClock clock(timing_);
+  StepPhaseTimes& times = phase_times_;
+  if (has_gravity_) {
+    kick<true>(0.5 * dt);
+    drift<true>();
+  } else {
+    kick<false>(0.5 * dt);
+    drift<false>();
+  }
   ++step_;
+  clock.mark(times.integrate);
   if (neighbors_.needs_rebuild(box_, particles_)) {
     if (neighbors_.rebuild(box_, particles_, &group_) != 0) {
       std::ostringstream msg;
@@ -146,13 +188,22 @@ void System::step() {
   // Boundary work: the platens' displacement this step against the contact force on
   // them, trapezoid over the step (platen velocities are constant within a step).
   const double power_old = platen_power_sum();
+  clock.mark(times.neighbor);
   evaluate_contacts(dt);
+  clock.mark(times.contacts);
   gather_loads();
+  clock.mark(times.gather);
   if (local_damping_ > 0) apply_local_damping();
   ledger_.work_in -= 0.5 * dt * (power_old + platen_power_sum());
-  kick(0.5 * dt);
+  if (has_gravity_) {
+    kick<true>(0.5 * dt);
+  } else {
+    kick<false>(0.5 * dt);
+  }
   check_finite();
+  clock.mark(times.integrate);
   update_ledger(false);
+  clock.mark(times.ledger);
 }
 
 void System::apply_local_damping() {
@@ -170,52 +221,84 @@ void System::evaluate_contacts(double spring_dt) {
   (this->*contact_kernel_)(spring_dt);
 }
 
-template <class Fx>
+template <class Fx, bool kVirial>
 void System::compute_contacts(double spring_dt) {
   auto& contacts = neighbors_.contacts();
-  const std::size_t n_contacts = contacts.size();
-  results_.resize(n_contacts);
-  const std::size_t n_chunks = (n_contacts + kContactChunk - 1) / kContactChunk;
+  const auto& row = neighbors_.row_offset();
+  const auto n = static_cast<std::int64_t>(particles_.size());
+  b_loads_.resize(contacts.size());
+  const std::size_t n_chunks = (particles_.size() + kRowChunk - 1) / kRowChunk;
   chunks_.assign(n_chunks, ChunkSums{});
-  const auto& P = particles_;
+  virial_in_chunks_ = kVirial;
+  auto& P = particles_;
+  // What the contact law reads of a particle, in one place: a pair then touches two
+  // cache lines of each particle instead of one in each of five arrays.
+  packed_.resize(particles_.size());
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (std::int64_t p = 0; p < n; ++p) packed_[p] = {P.x[p], P.r[p], P.v[p], P.m[p], P.w[p]};
+  const PackedParticle* Q = packed_.data();
+  const ContactLaw law(contact_);  // a local copy: stores to contacts cannot alias it
+  const MinImage min_image(box_);
+  const double max_overlap = config_.max_overlap;
 
-#pragma omp parallel for schedule(static) if (n_contacts > 4 * kParallelMin)
+  // Rows of particles A in fixed chunks: A's loads are summed here in list order, B's
+  // are left in b_loads_ for gather_loads. No two threads write the same particle.
+#pragma omp parallel for schedule(static) if (contacts.size() > 4 * kParallelMin)
   for (std::int64_t ch = 0; ch < static_cast<std::int64_t>(n_chunks); ++ch) {
     ChunkSums sums;
-    const std::size_t end = std::min(n_contacts, (ch + 1) * kContactChunk);
-    for (std::size_t c = ch * kContactChunk; c < end; ++c) {
-      Contact& k = contacts[c];
-      ContactResult& out = results_[c];
-      const int i = k.i, j = k.j;
-      const Vec3 d = box_.min_image(P.x[i] - P.x[j]);
-      const double dist2 = d.squaredNorm();
-      const double sum_r = P.r[i] + P.r[j];
-      if (dist2 >= sum_r * sum_r && !k.state.touching) {
-        out.force_a.setZero();
-        out.torque_a.setZero();
-        out.torque_b.setZero();
-        continue;
-      }
-      if (dist2 == 0.0) {  // no normal can be defined: report as an unbounded overlap
-        if (sums.worst_contact < 0) {
-          sums.worst_contact = static_cast<std::int64_t>(c);
-          sums.worst_ratio = std::numeric_limits<double>::infinity();
+    const std::int64_t begin = ch * kRowChunk, end = std::min<std::int64_t>(n, begin + kRowChunk);
+    for (std::int64_t i = begin; i < end; ++i) {
+      const PackedParticle& a = Q[i];
+      Vec3 f_i = Vec3::Zero(), t_i = Vec3::Zero();
+      for (std::uint32_t c = row[i]; c < row[i + 1]; ++c) {
+        Contact& k = contacts[c];
+        const PackedParticle& b = Q[k.j];
+        const Vec3 d = min_image(a.x - b.x);
+        const double dist2 = d.squaredNorm();
+        const double sum_r = a.r + b.r;
+        if (dist2 >= sum_r * sum_r && !k.state.touching) {
+          b_loads_[c].force.setZero();
+          b_loads_[c].torque.setZero();
+          continue;
         }
-        continue;
+        if (dist2 == 0.0) {  // no normal can be defined: report as an unbounded overlap
+          if (sums.worst_contact < 0) {
+            sums.worst_contact = c;
+            sums.worst_ratio = std::numeric_limits<double>::infinity();
+          }
+          continue;
+        }
+        const double inv_dist = 1.0 / std::sqrt(dist2);
+        PairInput in{d * inv_dist,
+                     sum_r - dist2 * inv_dist,
+                     a.r,
+                     b.r,
+                     Fx::damping ? a.m * b.m / (a.m + b.m) : 0.0,
+                     a.v,
+                     b.v,
+                     a.w,
+                     b.w};
+        ContactResult out;
+        evaluate_contact<Fx>(law, in, spring_dt, k.state, out);
+        f_i += out.force_a;
+        t_i += out.torque_a;
+        b_loads_[c].force = -out.force_a;
+        b_loads_[c].torque = out.torque_b;
+        if constexpr (Fx::ledger) {
+          sums.work += out.work;
+          sums.stored += out.stored;
+          sums.damped_normal += out.damped_normal;
+          sums.damped_tangential += out.damped_tangential;
+        }
+        if constexpr (kVirial) sums.virial += d * out.force_a.transpose();
+        const double r_small = std::min(a.r, b.r);
+        if (in.delta > max_overlap * r_small && sums.worst_contact < 0) {
+          sums.worst_contact = c;
+          sums.worst_ratio = in.delta / r_small;
+        }
       }
-      const double dist = std::sqrt(dist2);
-      PairInput in{d / dist, sum_r - dist, P.r[i], P.r[j], P.m[i] * P.m[j] / (P.m[i] + P.m[j]),
-                   P.v[i],   P.v[j],       P.w[i], P.w[j]};
-      evaluate_contact<Fx>(contact_, in, spring_dt, k.state, out);
-      sums.work += out.work;
-      sums.stored += out.stored;
-      sums.damped_normal += out.damped_normal;
-      sums.damped_tangential += out.damped_tangential;
-      const double ratio = in.delta / std::min(P.r[i], P.r[j]);
-      if (ratio > config_.max_overlap && sums.worst_contact < 0) {
-        sums.worst_contact = static_cast<std::int64_t>(c);
-        sums.worst_ratio = ratio;
-      }
+      P.f[i] = f_i;
+      P.t[i] = t_i;
     }
     chunks_[ch] = sums;
   }
@@ -233,46 +316,59 @@ void System::compute_contacts(double spring_dt) {
 }
 
 void System::gather_loads() {
-  const auto& offset = neighbors_.incidence_offset();
-  const auto& entries = neighbors_.incidence();
+  const auto& offset = neighbors_.b_offset();
+  const auto& entries = neighbors_.b_contacts();
   const auto n = static_cast<std::int64_t>(particles_.size());
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::int64_t p = 0; p < n; ++p) {
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    Vec3 f = particles_.f[p], t = particles_.t[p];
     for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
-      const ContactResult& r = results_[entries[e] >> 1];
-      if ((entries[e] & 1u) == 0) {
-        f += r.force_a;
-        t += r.torque_a;
-      } else {
-        f -= r.force_a;
-        t += r.torque_b;
-      }
+      const BSideLoad& b = b_loads_[entries[e]];
+      f += b.force;
+      t += b.torque;
     }
     particles_.f[p] = f;
     particles_.t[p] = t;
   }
 }
 
+template <bool kGravity>
 void System::kick(double half_dt) {
   auto& P = particles_;
   const auto n = static_cast<std::int64_t>(P.size());
+  const Vec3 dv_gravity = half_dt * gravity_;
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::int64_t p = 0; p < n; ++p) {
     if (group_[p] != 0) continue;  // platens move as the driver prescribes
     P.v[p] += (half_dt * P.inv_m[p]) * P.f[p];
+    if constexpr (kGravity) P.v[p] += dv_gravity;
     P.w[p] += (half_dt * P.inv_inertia[p]) * P.t[p];
   }
 }
 
+template <bool kGravity>
 void System::drift() {
   auto& P = particles_;
   const double dt = config_.dt;
-  const auto n = static_cast<std::int64_t>(P.size());
+  const std::size_t n = P.size();
+  const std::size_t n_chunks = (n + kParticleChunk - 1) / kParticleChunk;
+  if constexpr (kGravity) gravity_work_chunks_.assign(n_chunks, 0.0);
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::int64_t p = 0; p < n; ++p) {
-    P.x[p] += dt * P.v[p];
-    box_.wrap(P.x[p]);
+  for (std::int64_t ch = 0; ch < static_cast<std::int64_t>(n_chunks); ++ch) {
+    double work = 0;  // m g . dx, exact for the constant force over the step
+    const std::size_t end = std::min(n, (ch + 1) * kParticleChunk);
+    for (std::size_t p = ch * kParticleChunk; p < end; ++p) {
+      const Vec3 dx = dt * P.v[p];
+      if constexpr (kGravity) {
+        if (group_[p] == 0) work += P.m[p] * gravity_.dot(dx);
+      }
+      P.x[p] += dx;
+      box_.wrap(P.x[p]);
+    }
+    if constexpr (kGravity) gravity_work_chunks_[ch] = work;
+  }
+  if constexpr (kGravity) {
+    for (const double w : gravity_work_chunks_) ledger_.work_gravity += w;
   }
 }
 
@@ -352,33 +448,40 @@ std::vector<std::pair<int, int>> System::touching_pairs() const {
   return out;
 }
 
+System::ContactGeometry System::geometry(const Contact& k) const {
+  const auto& P = particles_;
+  ContactGeometry g;
+  g.d = box_.min_image(P.x[k.i] - P.x[k.j]);
+  const double dist = g.d.norm();
+  g.n = g.d / dist;
+  g.delta = P.r[k.i] + P.r[k.j] - dist;
+  return g;
+}
+
 Eigen::Matrix3d System::contact_virial() const {
+  if (virial_in_chunks_) {
+    Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+    for (const auto& s : chunks_) sum += s.virial;
+    return sum;
+  }
   Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-  const auto& contacts = neighbors_.contacts();
-  if (results_.size() != contacts.size()) return sum;
-  for (std::size_t c = 0; c < contacts.size(); ++c) {
-    if (!contacts[c].state.touching) continue;
-    const Vec3 l = box_.min_image(particles_.x[contacts[c].i] - particles_.x[contacts[c].j]);
-    sum += l * results_[c].force_a.transpose();
+  for (const Contact& k : neighbors_.contacts()) {
+    if (!k.state.touching) continue;
+    const ContactGeometry g = geometry(k);
+    sum += g.d * k.state.force_on_a(g.n).transpose();
   }
   return sum;
 }
 
 std::vector<Eigen::Matrix3d> System::particle_stresses() const {
   std::vector<Eigen::Matrix3d> sigma(particles_.size(), Eigen::Matrix3d::Zero());
-  const auto& contacts = neighbors_.contacts();
-  if (results_.size() != contacts.size()) return sigma;
   const auto& P = particles_;
-  for (std::size_t c = 0; c < contacts.size(); ++c) {
-    const Contact& k = contacts[c];
+  for (const Contact& k : neighbors_.contacts()) {
     if (!k.state.touching) continue;
-    const Vec3 d = box_.min_image(P.x[k.i] - P.x[k.j]);
-    const double dist = d.norm();
-    const Vec3 n = d / dist;
-    const double delta = P.r[k.i] + P.r[k.j] - dist;
-    const Vec3& f = results_[c].force_a;
-    sigma[k.i] += (-(P.r[k.i] - 0.5 * delta) * n) * f.transpose();
-    sigma[k.j] += ((P.r[k.j] - 0.5 * delta) * n) * (-f).transpose();
+    const ContactGeometry g = geometry(k);
+    const Vec3 f = k.state.force_on_a(g.n);
+    sigma[k.i] += (-(P.r[k.i] - 0.5 * g.delta) * g.n) * f.transpose();
+    sigma[k.j] += ((P.r[k.j] - 0.5 * g.delta) * g.n) * (-f).transpose();
   }
   for (std::size_t p = 0; p < P.size(); ++p) sigma[p] /= 4.0 / 3.0 * M_PI * std::pow(P.r[p], 3);
   return sigma;
@@ -386,16 +489,13 @@ std::vector<Eigen::Matrix3d> System::particle_stresses() const {
 
 ContactCounts System::contact_counts() const {
   ContactCounts out;
-  const auto& contacts = neighbors_.contacts();
-  if (results_.size() != contacts.size()) return out;
   double force_sum = 0;
-  for (std::size_t c = 0; c < contacts.size(); ++c) {
-    const Contact& k = contacts[c];
+  for (const Contact& k : neighbors_.contacts()) {
     if (!k.state.touching) continue;
     const bool both_free = group_[k.i] == 0 && group_[k.j] == 0;
     (both_free ? out.free_free : out.free_platen) += 1;
-    out.sliding += results_[c].sliding ? 1 : 0;
-    force_sum += results_[c].force_a.norm();
+    out.sliding += k.state.sliding ? 1 : 0;
+    force_sum += k.state.force_on_a(geometry(k).n).norm();
   }
   const std::size_t total = out.free_free + out.free_platen;
   out.mean_force = total > 0 ? force_sum / static_cast<double>(total) : 0.0;

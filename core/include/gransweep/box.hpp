@@ -38,4 +38,20 @@ struct Box {
   double volume() const { return size[0] * size[1] * size[2]; }
 };
 
+// Box::min_image for a hot loop: the inverse lengths computed once, a multiply where
+// min_image divides. The image chosen is the same except at exact half-box ties.
+struct MinImage {
+  explicit MinImage(const Box& box) : size(box.size), periodic(box.periodic) {
+    for (int k = 0; k < 3; ++k) inv[k] = 1.0 / size[k];
+  }
+  Vec3 operator()(Vec3 d) const {
+    for (int k = 0; k < 3; ++k) {
+      if (periodic[k]) d[k] -= size[k] * std::nearbyint(d[k] * inv[k]);
+    }
+    return d;
+  }
+  Vec3 size, inv;
+  std::array<bool, 3> periodic;
+};
+
 }  // namespace gransweep

@@ -5,7 +5,7 @@
 // work minus the change of its stored energy, so energy a contact still held when it
 // opened (or was cut back to its Coulomb limit) is booked as dissipated in that mode
 // and never lost. The balance residual
-//   r = W_in - (KE - KE_0) - (E_stored - E_stored0) - D_total - D_damped
+//   r = W_in + W_gravity - (KE - KE_0) - (E_stored - E_stored0) - D_total - D_damped
 // is what the integrator and the contact bookkeeping fail to close.
 #pragma once
 
@@ -17,7 +17,8 @@
 namespace gransweep {
 
 struct EnergyLedger {
-  double work_in = 0;  // work done by the boundaries (platens), shear and normal
+  double work_in = 0;       // work done by the boundaries (platens), shear and normal
+  double work_gravity = 0;  // work done by gravity on the free particles
   double kinetic_initial = 0;
   double kinetic_translational = 0;
   double kinetic_rotational = 0;
@@ -34,15 +35,15 @@ struct EnergyLedger {
   double damped() const { return damped_normal + damped_tangential; }
 
   double residual() const {
-    return work_in - (kinetic() - kinetic_initial) - (stored.total() - stored_initial.total()) -
-           dissipated().total() - damped();
+    return work_in + work_gravity - (kinetic() - kinetic_initial) -
+           (stored.total() - stored_initial.total()) - dissipated().total() - damped();
   }
 
   // Energy scale the residual is measured against: the work put in, the initial kinetic
   // energy, or the total energy turned over (kinetic + stored + dissipated + damped).
   double scale() const {
     const double turned_over = kinetic() + stored.total() + dissipated().total() + damped();
-    return std::max({std::abs(work_in), kinetic_initial, turned_over});
+    return std::max({std::abs(work_in), std::abs(work_gravity), kinetic_initial, turned_over});
   }
 
   void track_extremes() {

@@ -41,23 +41,26 @@ class NeighborList {
   std::vector<Contact>& contacts() { return contacts_; }
   const std::vector<Contact>& contacts() const { return contacts_; }
 
-  // For each particle p, entries [offset[p], offset[p+1]) of `incidence` are
-  // (contact index << 1 | side), side 0 when p is the contact's i, 1 when its j, in
-  // ascending contact order: the fixed order in which forces are summed.
-  const std::vector<std::uint32_t>& incidence_offset() const { return incidence_offset_; }
-  const std::vector<std::uint32_t>& incidence() const { return incidence_; }
+  // The list is sorted by (i, j): the contacts of particle p as "A" (p = i) are
+  // [row_offset[p], row_offset[p+1]). Those where p is "B" (p = j) are
+  // b_contacts[b_offset[p] .. b_offset[p+1]), in ascending contact order. Forces are
+  // summed over the A side in list order, then the B side in this order: a fixed order.
+  const std::vector<std::uint32_t>& row_offset() const { return row_offset_; }
+  const std::vector<std::uint32_t>& b_offset() const { return b_offset_; }
+  const std::vector<std::uint32_t>& b_contacts() const { return b_contacts_; }
 
   double skin() const { return skin_; }
   std::size_t builds() const { return builds_; }
 
  private:
-  void build_incidence(std::size_t n_particles);
+  void build_index(std::size_t n_particles);
 
   double skin_;
   std::vector<Contact> contacts_;
   std::vector<Vec3> x_at_build_;
-  std::vector<std::uint32_t> incidence_offset_;
-  std::vector<std::uint32_t> incidence_;
+  std::vector<std::uint32_t> row_offset_;
+  std::vector<std::uint32_t> b_offset_;
+  std::vector<std::uint32_t> b_contacts_;
   std::size_t builds_ = 0;
 };
 

@@ -12,7 +12,7 @@
 namespace gransweep {
 
 // n: current unit normal; spin_angle: 0.5 (w_A + w_B) . n * dt.
-inline void rotate_with_contact(Vec3& s, const Vec3& n, double spin_angle) {
+[[gnu::always_inline]] inline void rotate_with_contact(Vec3& s, const Vec3& n, double spin_angle) {
   const double norm2 = s.squaredNorm();
   if (norm2 == 0.0) return;
   Vec3 turned = s - s.dot(n) * n;

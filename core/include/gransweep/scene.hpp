@@ -97,7 +97,8 @@ struct Scene {
   std::string kind = "free";  // "free" | "simple_shear"
   std::string source_dir;     // directory of the scene file, for relative paths
   Box box;
-  double density = 2650.0;  // kg/m^3
+  double density = 2650.0;      // kg/m^3
+  Vec3 gravity = Vec3::Zero();  // m/s^2, free scenes; zero = no gravity (costs nothing)
   ContactParams contact;
   std::vector<ParticleInit> particles;  // free scenes
   SpecimenSpec specimen;                // simple_shear scenes

@@ -25,6 +25,10 @@
 
 namespace gransweep {
 
+// Raised whenever preparation makes a different specimen from the same scene (caches of
+// prepared specimens key on it). 2: particles numbered in spatial (Morton) order.
+inline constexpr int kPreparationVersion = 2;
+
 struct PreparedSpecimen {
   SystemState state;    // consolidated, with platen groups, y open
   nlohmann::json info;  // particles, solid fraction, height, steps, criteria reached

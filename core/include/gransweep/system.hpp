@@ -22,6 +22,18 @@ struct SystemConfig {
   double dt = 0;             // time step (s)
   double skin_length = 0;    // Verlet skin (m)
   double max_overlap = 0.5;  // overlap / smaller radius that fails the run
+  // Per-contact work and stored energy (the ledger's contact terms). Off, the contact
+  // law is the instantiation without them and the ledger reports kinetic energy only.
+  bool energy_ledger = true;
+};
+
+// Wall time spent in each part of step() since timing was switched on (seconds).
+struct StepPhaseTimes {
+  double integrate = 0;  // kicks, drift, platen power, finiteness check
+  double neighbor = 0;   // rebuild test and rebuilds
+  double contacts = 0;   // the contact law over the pair list
+  double gather = 0;     // summing contact loads per particle
+  double ledger = 0;     // kinetic energy and ledger sums
 };
 
 // Counts of the contacts that touch now.
@@ -58,6 +70,10 @@ class System {
   // and off costs nothing. Its energy is not part of the ledger.
   void set_local_damping(double alpha) { local_damping_ = alpha; }
 
+  // Uniform gravity on the free particles (m/s^2); zero (the default) costs nothing.
+  // Its work is the ledger's work_gravity.
+  void set_gravity(const Vec3& g);
+
   // Prescribed velocity (and zero spin) of every particle of a platen group.
   void set_group_velocity(Group g, const Vec3& v);
   // Total contact force on a group's particles from the current step.
@@ -75,7 +91,10 @@ class System {
   void restart_phase();
 
   // sum over touching contacts of l (x_A - x_B) outer f_A; divide by volume for stress.
+  // With virial tracking on it is summed in the contact loop of every step (for a
+  // stress servo); otherwise computed from the contact states when asked.
   Eigen::Matrix3d contact_virial() const;
+  void set_virial_tracking(bool on);
   // Per-particle stress sigma^p = 1/V_p sum_c r^c outer f^c (paper eq. 16).
   std::vector<Eigen::Matrix3d> particle_stresses() const;
   ContactCounts contact_counts() const;
@@ -83,6 +102,10 @@ class System {
   std::size_t group_contact_count(Group g) const;
   // mean |net force| over free particles, for the unbalanced-force criterion.
   double mean_free_net_force() const;
+
+  // Per-phase wall times for benchmarks; off by default (then no clock is read).
+  void set_phase_timing(bool on) { timing_ = on; }
+  const StepPhaseTimes& phase_times() const { return phase_times_; }
 
   const Particles& particles() const { return particles_; }
   const std::vector<std::uint8_t>& groups() const { return group_; }
@@ -99,11 +122,13 @@ class System {
   std::size_t touching_count() const;
 
  private:
-  template <class Fx>
+  template <class Fx, bool kVirial>
   void compute_contacts(double spring_dt);
   void evaluate_contacts(double spring_dt);
   void gather_loads();
+  template <bool kGravity>
   void kick(double half_dt);
+  template <bool kGravity>
   void drift();
   void update_ledger(bool initial);
   void check_finite() const;
@@ -117,13 +142,40 @@ class System {
   std::vector<std::uint8_t> group_;
   std::vector<std::uint32_t> members_[3];  // particle indices per Group
   double local_damping_ = 0;
+  Vec3 gravity_ = Vec3::Zero();
+  bool has_gravity_ = false;
+  std::vector<double> gravity_work_chunks_;  // work of gravity per particle chunk, this step
   ContactParams contact_;
   SystemConfig config_;
   NeighborList neighbors_;
   EnergyLedger ledger_;
-  std::vector<ContactResult> results_;
+  // Loads of each listed contact on its B particle, summed in gather_loads; the A side
+  // is summed in the contact loop itself.
+  struct BSideLoad {
+    Vec3 force, torque;
+  };
+  std::vector<BSideLoad> b_loads_;
+  // What the contact law reads of a particle, packed (see compute_contacts).
+  struct PackedParticle {
+    Vec3 x;
+    double r;
+    Vec3 v;
+    double m;
+    Vec3 w;
+  };
+  std::vector<PackedParticle> packed_;
+  bool track_virial_ = false;
+  bool virial_in_chunks_ = false;  // the last contact loop summed the virial
   std::uint64_t step_ = 0;
   void (System::*contact_kernel_)(double) = nullptr;
+  // The contact force and branch of contact c from its state (positions as evaluated).
+  struct ContactGeometry {
+    Vec3 d, n;
+    double delta;
+  };
+  ContactGeometry geometry(const Contact& k) const;
+  bool timing_ = false;
+  StepPhaseTimes phase_times_;
 
   // Per-chunk partial sums of the contact loop (fixed chunks -> deterministic sums).
   struct ChunkSums {
@@ -131,6 +183,7 @@ class System {
     double damped_normal = 0, damped_tangential = 0;
     std::int64_t worst_contact = -1;  // first contact beyond the overlap bound
     double worst_ratio = 0;
+    Eigen::Matrix3d virial = Eigen::Matrix3d::Zero();  // only with virial tracking
   };
   std::vector<ChunkSums> chunks_;
 };

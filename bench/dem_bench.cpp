@@ -1,0 +1,200 @@
+// dem-bench: whole-run benchmark of the kernel on a sheared specimen.
+//
+//   dem-bench [--scene FILE] [--threads N] [--steps K] [--repeats R] [--effects]
+//
+// Prepares the scene's specimen once (cached under the build tree), then shears it for K
+// timed steps, R times, and reports the median. --effects also times the scene with each
+// effect switched off, interleaved with the full scene, and prints each effect's cost.
+// The last stdout line is one JSON object with the figures.
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "bench_specimen.hpp"
+#include "gransweep/errors.hpp"
+#include "shear_bench.hpp"
+
+namespace {
+
+using namespace gransweep;
+using namespace gransweep::bench;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+// One line of the effect table: how the scene is changed to leave the effect out.
+struct Variant {
+  std::string name;
+  std::function<void(Scene&, ShearBenchOptions&)> apply;
+};
+
+std::vector<Variant> effect_variants() {
+  return {
+      {"full scene", [](Scene&, ShearBenchOptions&) {}},
+      {"no rolling", [](Scene& s, ShearBenchOptions&) { s.contact.mu_r = 0; }},
+      {"no twisting", [](Scene& s, ShearBenchOptions&) { s.contact.mu_tw = 0; }},
+      {"no damping", [](Scene& s, ShearBenchOptions&) { s.contact.damping = 0; }},
+      {"no energy ledger", [](Scene&, ShearBenchOptions& o) { o.energy_ledger = false; }},
+      {"normal + Coulomb only",
+       [](Scene& s, ShearBenchOptions&) {
+         s.contact.mu_r = 0;
+         s.contact.mu_tw = 0;
+         s.contact.damping = 0;
+       }},
+      {"with gravity (9.81 m/s^2 in -y)",
+       [](Scene&, ShearBenchOptions& o) { o.gravity = Vec3(0, -9.81, 0); }},
+      {"stress every step (not on demand)",
+       [](Scene&, ShearBenchOptions& o) { o.stress_every_step = true; }},
+  };
+}
+
+nlohmann::json phases_json(const StepPhaseTimes& p, double steps) {
+  const double ms = 1e3 / steps;
+  return {{"integrate_ms_per_step", p.integrate * ms},
+          {"neighbor_ms_per_step", p.neighbor * ms},
+          {"contacts_ms_per_step", p.contacts * ms},
+          {"gather_ms_per_step", p.gather * ms},
+          {"ledger_ms_per_step", p.ledger * ms}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dem-bench: particle-steps per second of a sheared specimen"};
+  std::string scene_file = GRANSWEEP_SOURCE_DIR "/sweeps/scenes/paper-base.json";
+  std::string cache_dir = GRANSWEEP_BINARY_DIR "/bench-cache";
+  int threads = 1, repeats = 3;
+  std::uint64_t steps = 1000, warmup = 100;
+  bool effects = false, phases = false;
+  app.add_option("--scene", scene_file, "simple_shear scene (default: the paper base case)");
+  app.add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 256));
+  app.add_option("--steps", steps, "timed shear steps per repeat")->check(CLI::Range(1, 100000000));
+  app.add_option("--warmup", warmup, "untimed shear steps before each repeat");
+  app.add_option("--repeats", repeats, "repeats (median reported)")->check(CLI::Range(1, 1000));
+  app.add_option("--cache", cache_dir, "directory of cached specimens");
+  app.add_flag("--effects", effects, "also time each effect switched off (effect-cost table)");
+  app.add_flag("--phases", phases, "time each phase of the step");
+  CLI11_PARSE(app, argc, argv);
+  omp_set_num_threads(threads);
+
+  try {
+    const Scene scene = load_scene_file(scene_file);
+    if (scene.kind != "simple_shear")
+      throw std::runtime_error("dem-bench needs a simple_shear scene");
+    const CachedSpecimen specimen = cached_specimen(scene, scene_file, cache_dir);
+    std::printf("specimen: %s (%zu particles), %s, loaded in %.2f s\n", specimen.path.c_str(),
+                specimen.state.particles.size(),
+                specimen.from_cache ? "from cache" : "prepared now", specimen.load_seconds);
+    if (!specimen.from_cache) std::printf("preparation: %.1f s\n", specimen.prepare_seconds);
+
+    std::vector<Variant> variants = effect_variants();
+    if (!effects) variants.resize(1);
+    std::vector<std::vector<ShearBenchResult>> runs(variants.size());
+    for (int r = 0; r < repeats; ++r) {
+      for (std::size_t v = 0; v < variants.size(); ++v) {
+        Scene s = scene;
+        ShearBenchOptions o;
+        o.steps = steps;
+        o.warmup_steps = warmup;
+        o.phase_timing = phases;
+        variants[v].apply(s, o);
+        runs[v].push_back(shear_steps(s, specimen.state, shear_config(s, specimen.state), o));
+        std::fprintf(stderr, "  repeat %d %-36s %.3e particle-steps/s\n", r + 1,
+                     variants[v].name.c_str(), runs[v].back().particle_steps_per_second);
+      }
+    }
+
+    auto median_rate = [&](std::size_t v) {
+      std::vector<double> rates;
+      for (const auto& x : runs[v]) rates.push_back(x.particle_steps_per_second);
+      return median(rates);
+    };
+    const ShearBenchResult& last = runs[0].back();
+    const double rate = median_rate(0);
+    const double per_particle = last.touching_contacts / static_cast<double>(last.particles);
+    std::printf(
+        "shear: %llu steps x %d repeats, %d thread(s): median %.3e particle-steps/s "
+        "(%.2f ms/step)\n",
+        static_cast<unsigned long long>(steps), repeats, threads, rate,
+        1e3 * static_cast<double>(last.particles) / rate);
+    std::printf(
+        "contacts: %.2f touching per particle (coordination %.2f), %.2f listed pairs "
+        "per particle, %llu neighbour builds per repeat\n",
+        per_particle, 2 * per_particle, last.listed_pairs / last.particles,
+        static_cast<unsigned long long>(last.neighbor_builds));
+
+    nlohmann::json out = {{"scene", scene_file},
+                          {"particles", last.particles},
+                          {"steps", steps},
+                          {"repeats", repeats},
+                          {"threads", threads},
+                          {"dt", last.dt},
+                          {"contacts_per_particle", per_particle},
+                          {"coordination_number", 2 * per_particle},
+                          {"listed_pairs_per_particle", last.listed_pairs / last.particles},
+                          {"neighbor_builds", last.neighbor_builds},
+                          {"particle_steps_per_second", rate},
+                          {"energy_balance_error", last.energy_balance_error},
+                          {"specimen_from_cache", specimen.from_cache},
+                          {"prepare_seconds", specimen.prepare_seconds},
+                          {"specimen_load_seconds", specimen.load_seconds}};
+    nlohmann::json all = nlohmann::json::array(), all_cpu = nlohmann::json::array();
+    std::vector<double> cpu_rates;
+    for (const auto& x : runs[0]) {
+      all.push_back(x.particle_steps_per_second);
+      all_cpu.push_back(x.particle_steps_per_cpu_second);
+      cpu_rates.push_back(x.particle_steps_per_cpu_second);
+    }
+    out["particle_steps_per_second_each"] = all;
+    // Per CPU second of the whole process (all threads): on a busy machine closer to
+    // what the code costs than wall time; per thread when divided by threads.
+    out["particle_steps_per_cpu_second"] = median(cpu_rates);
+    out["particle_steps_per_cpu_second_each"] = all_cpu;
+    if (phases) {
+      out["phases"] = phases_json(last.phases, static_cast<double>(steps));
+      for (auto& [k, val] : out["phases"].items())
+        std::printf("  %-24s %.3f\n", k.c_str(), val.get<double>());
+    }
+    if (effects) {
+      std::printf(
+          "\n| variant | particle-steps/s (median of %d) | time vs full scene |\n"
+          "| --- | ---: | ---: |\n",
+          repeats);
+      nlohmann::json table = nlohmann::json::array();
+      for (std::size_t v = 0; v < variants.size(); ++v) {
+        const double rv = median_rate(v);
+        const double relative = rate / rv - 1.0;  // time per step relative to the full scene
+        std::printf("| %s | %.3e | %+.1f %% |\n", variants[v].name.c_str(), rv, 100 * relative);
+        table.push_back({{"variant", variants[v].name},
+                         {"particle_steps_per_second", rv},
+                         {"time_relative_to_full", relative}});
+      }
+      out["effects"] = table;
+    }
+    out["peak_rss_mb"] = peak_rss_mb();
+    std::cout << out.dump() << std::endl;
+  } catch (const InvalidInput& e) {
+    std::cerr << "dem-bench: invalid scene:\n" << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "dem-bench: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
