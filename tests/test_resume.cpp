@@ -2,7 +2,6 @@
 // identical to one that was never interrupted.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -11,38 +10,17 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "dem_run_process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-pid_t spawn_dem_run(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv{const_cast<char*>(DEM_RUN_PATH)};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(DEM_RUN_PATH, argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-}
-
-// Wall-clock fields are the only ones allowed to differ.
-nlohmann::json comparable(nlohmann::json s) {
-  for (const char* key : {"wall_seconds", "particle_steps_per_second"}) s.erase(key);
-  return s;
-}
+using gransweep::testing::comparable;
+using gransweep::testing::read_json;
+using gransweep::testing::spawn_dem_run;
+using gransweep::testing::wait_exit;
+using gransweep::testing::wait_for_file;
 
 TEST(Resume, SigkillThenResumeGivesTheBitwiseSameRun) {
   const fs::path dir = fs::temp_directory_path() / ("gransweep-resume-" + std::to_string(getpid()));
@@ -68,10 +46,8 @@ TEST(Resume, SigkillThenResumeGivesTheBitwiseSameRun) {
   const fs::path cut = dir / "cut";
   const pid_t pid = spawn_dem_run({scene_path, "--out", cut.string(), "--quiet"});
   // Kill it some time after its first checkpoint, mid-way between checkpoints.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (!fs::exists(cut / "checkpoint.h5") && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_TRUE(fs::exists(cut / "checkpoint.h5")) << "no checkpoint appeared";
+  ASSERT_TRUE(wait_for_file(cut / "checkpoint.h5", std::chrono::seconds(120)))
+      << "no checkpoint appeared";
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   kill(pid, SIGKILL);
   EXPECT_EQ(wait_exit(pid), -SIGKILL);
