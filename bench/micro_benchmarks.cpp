@@ -8,6 +8,7 @@
 //   StepWithoutContacts      one step of a dilute gas: integration and rebuild checks
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -127,13 +128,21 @@ void NeighborRebuild(benchmark::State& state) {
 }
 
 void StepWithoutContacts(benchmark::State& state) {
+  // A simple cubic lattice at four diameters' spacing: no particle touches another.
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n))));
+  const double r = 100e-6, spacing = 8 * r;
   Box box;
-  Particles p = dense_random(static_cast<std::size_t>(state.range(0)), box);
-  box.size *= 4.0;  // dilute: few contacts
+  box.size = Vec3::Constant(side * spacing);
   std::mt19937_64 rng(5);
   std::normal_distribution<double> g(0.0, 1e-3);
-  for (auto& v : p.v) v = Vec3(g(rng), g(rng), g(rng));
-  System sys(box, std::move(p), ContactParams{}, SystemConfig{1e-8, 20e-6, 0.5});
+  Particles p;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 x((k % side + 0.5) * spacing, ((k / side) % side + 0.5) * spacing,
+                 (k / side / side + 0.5) * spacing);
+    p.add(x, Vec3(g(rng), g(rng), g(rng)), Vec3::Zero(), r, 2650.0);
+  }
+  System sys(box, std::move(p), ContactParams{}, SystemConfig{1e-8, 40e-6, 0.5});
   for (auto _ : state) sys.step();
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }

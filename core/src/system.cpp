@@ -117,6 +117,7 @@ void System::restart_phase() {
   evaluate_contacts(0.0);
   gather_loads();
   ledger_ = EnergyLedger{};
+  measure_kinetic();
   update_ledger(true);
 }
 
@@ -168,16 +169,10 @@ void System::step() {
   const double dt = config_.dt;
   PhaseClock clock(timing_);
   StepPhaseTimes& times = phase_times_;
-  if (has_gravity_) {
-    kick<true>(0.5 * dt);
-    drift<true>();
-  } else {
-    kick<false>(0.5 * dt);
-    drift<false>();
-  }
+  const bool moved_far = has_gravity_ ? kick_drift<true>(0.5 * dt) : kick_drift<false>(0.5 * dt);
   ++step_;
   clock.mark(times.integrate);
-  if (neighbors_.needs_rebuild(box_, particles_)) {
+  if (moved_far) {
     if (neighbors_.rebuild(box_, particles_, &group_) != 0) {
       std::ostringstream msg;
       msg << "step " << step_ << ": a loaded contact left the neighbour list (skin "
@@ -196,11 +191,10 @@ void System::step() {
   if (local_damping_ > 0) apply_local_damping();
   ledger_.work_in -= 0.5 * dt * (power_old + platen_power_sum());
   if (has_gravity_) {
-    kick<true>(0.5 * dt);
+    kick_measure<true>(0.5 * dt);
   } else {
-    kick<false>(0.5 * dt);
+    kick_measure<false>(0.5 * dt);
   }
-  check_finite();
   clock.mark(times.integrate);
   update_ledger(false);
   clock.mark(times.ledger);
@@ -333,42 +327,85 @@ void System::gather_loads() {
 }
 
 template <bool kGravity>
-void System::kick(double half_dt) {
-  auto& P = particles_;
-  const auto n = static_cast<std::int64_t>(P.size());
-  const Vec3 dv_gravity = half_dt * gravity_;
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::int64_t p = 0; p < n; ++p) {
-    if (group_[p] != 0) continue;  // platens move as the driver prescribes
-    P.v[p] += (half_dt * P.inv_m[p]) * P.f[p];
-    if constexpr (kGravity) P.v[p] += dv_gravity;
-    P.w[p] += (half_dt * P.inv_inertia[p]) * P.t[p];
-  }
-}
-
-template <bool kGravity>
-void System::drift() {
+bool System::kick_drift(double half_dt) {
   auto& P = particles_;
   const double dt = config_.dt;
   const std::size_t n = P.size();
   const std::size_t n_chunks = (n + kParticleChunk - 1) / kParticleChunk;
+  const Vec3 dv_gravity = half_dt * gravity_;
   if constexpr (kGravity) gravity_work_chunks_.assign(n_chunks, 0.0);
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  // The Verlet list holds while no particle has moved skin/2 since it was built.
+  const auto& x_build = neighbors_.x_at_build();
+  const bool listed = x_build.size() == n;
+  const double limit2 = 0.25 * neighbors_.skin() * neighbors_.skin();
+  bool moved_far = !listed;
+#pragma omp parallel for schedule(static) reduction(|| : moved_far) if (n > kParallelMin)
   for (std::int64_t ch = 0; ch < static_cast<std::int64_t>(n_chunks); ++ch) {
     double work = 0;  // m g . dx, exact for the constant force over the step
     const std::size_t end = std::min(n, (ch + 1) * kParticleChunk);
     for (std::size_t p = ch * kParticleChunk; p < end; ++p) {
+      if (group_[p] == 0) {  // platens move as the driver prescribes
+        P.v[p] += (half_dt * P.inv_m[p]) * P.f[p];
+        if constexpr (kGravity) P.v[p] += dv_gravity;
+        P.w[p] += (half_dt * P.inv_inertia[p]) * P.t[p];
+      }
       const Vec3 dx = dt * P.v[p];
       if constexpr (kGravity) {
         if (group_[p] == 0) work += P.m[p] * gravity_.dot(dx);
       }
       P.x[p] += dx;
       box_.wrap(P.x[p]);
+      if (listed && box_.min_image(P.x[p] - x_build[p]).squaredNorm() > limit2) moved_far = true;
     }
     if constexpr (kGravity) gravity_work_chunks_[ch] = work;
   }
   if constexpr (kGravity) {
     for (const double w : gravity_work_chunks_) ledger_.work_gravity += w;
+  }
+  return moved_far;
+}
+
+template <bool kGravity>
+void System::kick_measure(double half_dt) {
+  auto& P = particles_;
+  const std::size_t n = P.size();
+  const std::size_t n_chunks = (n + kParticleChunk - 1) / kParticleChunk;
+  const Vec3 dv_gravity = half_dt * gravity_;
+  kinetic_chunks_.assign(n_chunks, {0.0, 0.0});
+  bool bad = false;
+#pragma omp parallel for schedule(static) reduction(|| : bad) if (n > kParallelMin)
+  for (std::int64_t ch = 0; ch < static_cast<std::int64_t>(n_chunks); ++ch) {
+    double et = 0, er = 0;
+    const std::size_t end = std::min(n, (ch + 1) * kParticleChunk);
+    for (std::size_t p = ch * kParticleChunk; p < end; ++p) {
+      if (group_[p] == 0) {
+        P.v[p] += (half_dt * P.inv_m[p]) * P.f[p];
+        if constexpr (kGravity) P.v[p] += dv_gravity;
+        P.w[p] += (half_dt * P.inv_inertia[p]) * P.t[p];
+        et += P.m[p] * P.v[p].squaredNorm();  // platens are boundary, not system
+        er += P.inertia[p] * P.w[p].squaredNorm();
+      }
+      if (!std::isfinite(P.x[p].sum() + P.v[p].sum() + P.w[p].sum())) bad = true;
+    }
+    kinetic_chunks_[ch] = {0.5 * et, 0.5 * er};
+  }
+  if (bad) report_non_finite();
+}
+
+void System::measure_kinetic() {
+  const auto& P = particles_;
+  const std::size_t n = P.size();
+  const std::size_t n_chunks = (n + kParticleChunk - 1) / kParticleChunk;
+  kinetic_chunks_.assign(n_chunks, {0.0, 0.0});
+  for (std::size_t ch = 0; ch < n_chunks; ++ch) {
+    double et = 0, er = 0;
+    const std::size_t end = std::min(n, (ch + 1) * kParticleChunk);
+    for (std::size_t p = ch * kParticleChunk; p < end; ++p) {
+      if (group_[p] != 0) continue;
+      et += P.m[p] * P.v[p].squaredNorm();
+      er += P.inertia[p] * P.w[p].squaredNorm();
+    }
+    kinetic_chunks_[ch] = {0.5 * et, 0.5 * er};
   }
 }
 
@@ -381,28 +418,12 @@ void System::update_ledger(bool initial) {
     damped_n += s.damped_normal;
     damped_t += s.damped_tangential;
   }
-  // Kinetic energy, reduced over fixed particle chunks.
-  const auto& P = particles_;
-  const std::size_t n = P.size();
-  const std::size_t n_chunks = (n + kParticleChunk - 1) / kParticleChunk;
-  std::vector<double> trans(n_chunks, 0.0), rot(n_chunks, 0.0);
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::int64_t ch = 0; ch < static_cast<std::int64_t>(n_chunks); ++ch) {
-    double et = 0, er = 0;
-    const std::size_t end = std::min(n, (ch + 1) * kParticleChunk);
-    for (std::size_t p = ch * kParticleChunk; p < end; ++p) {
-      if (group_[p] != 0) continue;  // platens are boundary, not system
-      et += P.m[p] * P.v[p].squaredNorm();
-      er += P.inertia[p] * P.w[p].squaredNorm();
-    }
-    trans[ch] = 0.5 * et;
-    rot[ch] = 0.5 * er;
-  }
+  // Kinetic energy, reduced over fixed particle chunks (summed where it was measured).
   ledger_.kinetic_translational = 0;
   ledger_.kinetic_rotational = 0;
-  for (std::size_t ch = 0; ch < n_chunks; ++ch) {
-    ledger_.kinetic_translational += trans[ch];
-    ledger_.kinetic_rotational += rot[ch];
+  for (const auto& [trans, rot] : kinetic_chunks_) {
+    ledger_.kinetic_translational += trans;
+    ledger_.kinetic_rotational += rot;
   }
   ledger_.stored = stored;
   if (initial) {
@@ -416,15 +437,9 @@ void System::update_ledger(bool initial) {
   ledger_.track_extremes();
 }
 
-void System::check_finite() const {
+void System::report_non_finite() const {
   const auto& P = particles_;
   const auto n = static_cast<std::int64_t>(P.size());
-  bool bad = false;
-#pragma omp parallel for schedule(static) reduction(|| : bad) if (n > kParallelMin)
-  for (std::int64_t p = 0; p < n; ++p) {
-    if (!std::isfinite(P.x[p].sum() + P.v[p].sum() + P.w[p].sum())) bad = true;
-  }
-  if (!bad) return;
   for (std::int64_t p = 0; p < n; ++p) {
     const char* what = !std::isfinite(P.f[p].sum())   ? "non-finite force"
                        : !std::isfinite(P.t[p].sum()) ? "non-finite torque"
@@ -438,6 +453,7 @@ void System::check_finite() const {
         << " (the integration went unstable: dt too large or a contact produced NaN)";
     throw NumericalFailure(msg.str());
   }
+  throw NumericalFailure("step " + std::to_string(step_) + ": a non-finite value (unlocated)");
 }
 
 std::vector<std::pair<int, int>> System::touching_pairs() const {

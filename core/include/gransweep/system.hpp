@@ -126,12 +126,17 @@ class System {
   void compute_contacts(double spring_dt);
   void evaluate_contacts(double spring_dt);
   void gather_loads();
+  // The per-particle work of a step, in two passes (parallel regions) instead of one per
+  // task: a busy machine makes every region's barrier expensive.
+  // First: half kick, drift, gravity work; returns whether the list must be rebuilt.
   template <bool kGravity>
-  void kick(double half_dt);
+  bool kick_drift(double half_dt);
+  // Second: half kick, finiteness check, kinetic energy (into kinetic_chunks_).
   template <bool kGravity>
-  void drift();
+  void kick_measure(double half_dt);
+  void measure_kinetic();  // kinetic_chunks_ without a kick (phase starts)
   void update_ledger(bool initial);
-  void check_finite() const;
+  [[noreturn]] void report_non_finite() const;
   void apply_local_damping();
   void index_groups();
   void select_kernel();
@@ -144,7 +149,9 @@ class System {
   double local_damping_ = 0;
   Vec3 gravity_ = Vec3::Zero();
   bool has_gravity_ = false;
-  std::vector<double> gravity_work_chunks_;  // work of gravity per particle chunk, this step
+  // Per particle chunk, this step: work of gravity, kinetic energy (translation, rotation).
+  std::vector<double> gravity_work_chunks_;
+  std::vector<std::pair<double, double>> kinetic_chunks_;
   ContactParams contact_;
   SystemConfig config_;
   NeighborList neighbors_;
