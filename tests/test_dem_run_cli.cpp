@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -59,7 +60,10 @@ TEST(DemRunCli, RunsTheExampleSceneAndWritesAValidSummary) {
                   " --out " + (dir / "run").string() + " --threads 1 --quiet",
               dir);
   ASSERT_EQ(o.exit_code, 0) << o.err;
-  EXPECT_EQ(o.err, "");  // --quiet
+  // --quiet: no progress, only the time-step line that names the limiting spring.
+  EXPECT_EQ(o.err.rfind("dem-run: dt ", 0), 0u) << o.err;
+  EXPECT_NE(o.err.find("(set by the "), std::string::npos) << o.err;
+  EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
   const nlohmann::json summary = nlohmann::json::parse(read_file(dir / "run/summary.json"));
   const std::string schema =
       read_file(fs::path(GRANSWEEP_SOURCE_DIR) / "schemas/summary.schema.json");

@@ -124,6 +124,11 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     std::filesystem::create_directories(out_dir);
+    // The stiff spring that sets dt goes into the log even when the run fails later.
+    const gransweep::TimeStep ts =
+        scene.kind == "free" ? gransweep::resolve_time_step(scene, gransweep::make_particles(scene))
+                             : gransweep::shear_time_step(scene);
+    std::cerr << "dem-run: " << gransweep::describe_time_step(ts) << "\n";
     if (scene.kind == "free") {
       nlohmann::json summary = gransweep::run_free_scene(scene, make_progress(quiet, scene.kind));
       gransweep::write_file_atomically(out_dir + "/summary.json", summary.dump(2) + "\n");

@@ -42,6 +42,16 @@ TimeStep resolve_time_step(const Scene& scene, const Particles& particles) {
   return {scene.time.dt_safety * stable.dt, stable};
 }
 
+std::string describe_time_step(const TimeStep& ts) {
+  std::ostringstream line;
+  line.precision(4);
+  line << "dt " << ts.dt << " s = " << ts.dt / ts.stable.dt << " x stable " << ts.stable.dt
+       << " s (set by the " << ts.stable.limiting_mode << " spring";
+  for (const auto& m : ts.stable.modes) line << "; " << m.mode << " " << m.seconds << " s";
+  line << ")";
+  return line.str();
+}
+
 System make_system(const Scene& scene, double dt) {
   Particles particles = make_particles(scene);
   const double r_min = *std::min_element(particles.r.begin(), particles.r.end());

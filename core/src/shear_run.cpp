@@ -282,6 +282,10 @@ void write_checkpoint_file(const std::string& dir, const System& sys, const Shea
 
 }  // namespace
 
+TimeStep shear_time_step(const Scene& scene) {
+  return resolve_time_step(scene, smallest_particle(scene, scene.contact));
+}
+
 nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool resume,
                                const RunProgress& progress) {
   fs::create_directories(dir);

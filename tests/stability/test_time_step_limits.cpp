@@ -172,12 +172,9 @@ INSTANTIATE_TEST_SUITE_P(EachMode, StepAtTheLimit,
                          ::testing::Values("normal", "tangential", "rolling", "twisting"),
                          [](const auto& info) { return info.param; });
 
-// GAP (disabled; reported, core unchanged): the run's log never names the stable step
-// or its limiting mode. dem-run's stderr carries only progress lines ("[shear]  45%
-// ..."); the mode is in summary.json (time_step.limiting_mode, mode_times) alone, so a
-// failed or killed run, which writes no summary, leaves no trace of it. This test
-// passes once dem-run logs the chosen dt and its limiting mode at the start of a run.
-TEST(TimeStepLimits, DISABLED_TheRunLogNamesTheLimitingMode) {
+// The run's log names the stable step and its limiting mode from the start, so a failed
+// or killed run, which writes no summary, still says which spring set dt.
+TEST(TimeStepLimits, TheRunLogNamesTheLimitingMode) {
   ScratchDir dir;
   auto [box, particles] = small_gas();
   const ContactParams c = limit_case("rolling").contact;

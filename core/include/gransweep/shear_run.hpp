@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "gransweep/free_run.hpp"
 #include "gransweep/scene.hpp"
 
 namespace gransweep {
@@ -23,6 +24,9 @@ namespace gransweep {
 // phase ("prepare", "shear"), fraction done in [0, 1], steps per second.
 using RunProgress =
     std::function<void(const std::string& phase, double fraction, double steps_per_second)>;
+
+// The shear phase's time step (as run_shear_scene resolves it; InvalidInput if refused).
+TimeStep shear_time_step(const Scene& scene);
 
 // Runs the scene into out_dir, or continues it from out_dir/checkpoint.h5 when resume is
 // set and a checkpoint exists. Returns the summary (also written to summary.json).
