@@ -187,10 +187,14 @@ nlohmann::json ShearSeries::statistics(const Scene& scene, double h0, double amp
 
   if (cyclic) {
     nlohmann::json cycles = nlohmann::json::array();
+    // The sample that closes a cycle is recorded at the first step at or past the cycle's
+    // end, up to one step's travel beyond it: it belongs to the cycle it closes.
+    const auto& step = data_.at("step");
+    const double per_step = step[0] > 0 ? travelled[0] / step[0] : 0.0;
     std::size_t first = 0;
     for (int c = 0; c < scene.loading.cycles && first < n; ++c) {
       std::size_t last = first;
-      while (last < n && travelled[last] <= (c + 1) * cycle * (1 + 1e-9)) ++last;
+      while (last < n && travelled[last] <= (c + 1) * cycle * (1 + 1e-9) + 1.5 * per_step) ++last;
       if (last == first) break;
       double dissipated = 0;
       for (const char* name : {"dissipated_normal", "dissipated_tangential", "dissipated_rolling",

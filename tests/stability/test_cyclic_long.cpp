@@ -104,16 +104,11 @@ TEST(CyclicLong, FiftyCyclesKeepTheLedgerClosedAndSigmaNHeld) {
   EXPECT_NEAR(d_late / d_early, 1.0, 0.1);
 }
 
-// BUG (disabled until fixed in core): summary.json's cycles[] are binned one sample off.
-// ShearSeries::statistics (core/src/shear_series.cpp) counts a sample into cycle c while
-// travelled_strain <= (c + 1) * cycle * (1 + 1e-9), but the sample closing a cycle is
-// recorded at the first step whose travel reaches the cycle's end, up to one step's
-// travel (v dt / h0 = 1.0e-5 strain here, 1.3e-3 of a cycle) past it. So that sample
-// falls into the next cycle: cycle 1 covers 7 of its 8 intervals, each later cycle the
-// previous one's last interval and 7 of its own, the last cycle 9, and every cycle's
-// "residual" is read one sample early. Measured: cycle 1 "dissipated" 2.5923e-6 J = the
-// series' dissipation at 7/8 of the cycle; at the cycle's end it is 2.6722e-6 J.
-TEST(CyclicLong, DISABLED_SummaryCyclesCoverWholeCycles) {
+// summary.json's cycles[] cover whole cycles. The sample closing a cycle is recorded at
+// the first step whose travel reaches the cycle's end, up to one step's travel past it
+// (v dt / h0 = 1.0e-5 strain here); it used to be binned into the next cycle, so cycle 1
+// read 2.5923e-6 J dissipated (7/8 of the cycle) instead of 2.6722e-6 J.
+TEST(CyclicLong, SummaryCyclesCoverWholeCycles) {
   ScratchDir dir;
   nlohmann::json scene = long_cyclic_scene();
   scene["loading"]["cycles"] = 3;
