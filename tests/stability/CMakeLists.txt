@@ -9,6 +9,7 @@ add_executable(gransweep_stability_tests
   test_contact_search.cpp
   test_periodic_crossing.cpp
   test_cyclic_long.cpp
+  test_quasistatic_convergence.cpp
   test_servo_extremes.cpp
   test_resume_hard.cpp
 )

@@ -1,0 +1,49 @@
+// Convergence in the shear velocity: as the inertial number falls into the quasi-static
+// regime (I <~ 1e-3), mu_s_mean stops depending on the velocity (runs differ by less
+// than their statistical noise), while an inertial run (I ~ 0.07) is clearly off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "stability_support.hpp"
+
+namespace gransweep::testing {
+namespace {
+
+struct Point {
+  double inertial_number, mu_s, sem;
+};
+
+Point shear_at(const ScratchDir& dir, double velocity) {
+  nlohmann::json scene =
+      nlohmann::json::parse(read_text(fs::path(GRANSWEEP_SOURCE_DIR) / "sweeps/scenes/quick.json"));
+  scene["specimen"]["scale"] = 0.03;  // 525 spheres
+  scene["loading"]["shear_velocity"] = velocity;
+  std::string name = "v";  // built in two steps: GCC 12 warns (-Wrestrict) on "v" + s
+  name += std::to_string(velocity);
+  const nlohmann::json s = run_shear(dir / name, scene);
+  return {s["inertial_number"], s["mu_s_mean"], s["mu_s_sem"]};
+}
+
+double sigmas_apart(const Point& a, const Point& b) {
+  return std::abs(a.mu_s - b.mu_s) / std::hypot(a.sem, b.sem);
+}
+
+TEST(QuasiStaticConvergence, SlipFrictionStopsDependingOnVelocityAsInertiaVanishes) {
+  ScratchDir dir;
+  const Point slow = shear_at(dir, 0.08), quasi = shear_at(dir, 0.32),
+              inertial = shear_at(dir, 10.0);
+  RecordProperty("inertial_numbers", std::to_string(slow.inertial_number) + " " +
+                                         std::to_string(quasi.inertial_number) + " " +
+                                         std::to_string(inertial.inertial_number));
+  // Measured (2026-12-13): I = 5.5e-4, 2.2e-3, 6.5e-2; mu_s = 0.806 +- 0.009,
+  // 0.805 +- 0.009, 0.883 +- 0.008: 0.06 and 6.3 standard errors apart.
+  EXPECT_LT(slow.inertial_number, 1e-3);
+  EXPECT_GT(inertial.inertial_number, 0.03);
+  EXPECT_LT(sigmas_apart(slow, quasi), 3.0);
+  EXPECT_GT(sigmas_apart(slow, inertial), 4.0);
+  EXPECT_GT(inertial.mu_s, slow.mu_s);  // inertia adds to the shear resistance
+}
+
+}  // namespace
+}  // namespace gransweep::testing
