@@ -57,6 +57,22 @@ inline bool wait_for_file(const std::filesystem::path& path, std::chrono::second
   return std::filesystem::exists(path);
 }
 
+// Starts `dem-run scene --out out --quiet` and SIGKILLs it `after` its first checkpoint
+// appeared (mid-way between checkpoints). Returns the run's exit status (-SIGKILL when
+// killed as meant), or 0 if no checkpoint appeared within two minutes.
+inline int kill_after_first_checkpoint(const std::string& scene, const std::filesystem::path& out,
+                                       std::chrono::milliseconds after) {
+  const pid_t pid = spawn_dem_run({scene, "--out", out.string(), "--quiet"});
+  if (!wait_for_file(out / "checkpoint.h5", std::chrono::seconds(120))) {
+    kill(pid, SIGKILL);
+    wait_exit(pid);
+    return 0;
+  }
+  std::this_thread::sleep_for(after);
+  kill(pid, SIGKILL);
+  return wait_exit(pid);
+}
+
 // A summary without the wall-clock fields, the only ones a resumed run may change.
 inline nlohmann::json comparable(nlohmann::json s) {
   for (const char* key : {"wall_seconds", "particle_steps_per_second"}) s.erase(key);

@@ -18,14 +18,14 @@ struct Snapshot {
 Snapshot run_with_threads(int threads) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
-  GasSpec g;
-  g.count = 2500;  // above the serial threshold, so loops really run on several threads
-  g.r_min = 60e-6;
-  g.r_max = 200e-6;
-  g.solid_fraction = 0.35;
-  g.speed = 2.0;
-  g.spin = 2000.0;
-  g.seed = 42;
+  // above the serial threshold, so loops really run on several threads
+  const GasSpec g{.count = 2500,
+                  .r_min = 60e-6,
+                  .r_max = 200e-6,
+                  .solid_fraction = 0.35,
+                  .speed = 2.0,
+                  .spin = 2000.0,
+                  .seed = 42};
   auto [box, particles] = make_gas(g);
   ContactParams c;  // every effect on: friction, rolling, twisting, damping, E_r = 2
   c.kr = 1e-5;

@@ -31,35 +31,29 @@ void expect_contacts_match_brute_force(const GasSpec& g, int steps, int check_ev
 }
 
 TEST(NeighborList, MatchesBruteForceMonodisperse) {
-  GasSpec g;
-  g.count = 400;
-  g.solid_fraction = 0.35;
-  g.speed = 2.0;
-  g.seed = 7;
+  const GasSpec g{.count = 400, .solid_fraction = 0.35, .speed = 2.0, .seed = 7};
   expect_contacts_match_brute_force(g, 6000, 200);
 }
 
 TEST(NeighborList, MatchesBruteForceSizeRatioTen) {
-  GasSpec g;
-  g.count = 500;
-  g.r_min = 40e-6;
-  g.r_max = 400e-6;
-  g.solid_fraction = 0.3;
-  g.speed = 2.0;
-  g.spin = 1000.0;
-  g.seed = 11;
+  const GasSpec g{.count = 500,
+                  .r_min = 40e-6,
+                  .r_max = 400e-6,
+                  .solid_fraction = 0.3,
+                  .speed = 2.0,
+                  .spin = 1000.0,
+                  .seed = 11};
   expect_contacts_match_brute_force(g, 6000, 200);
 }
 
 TEST(NeighborList, MatchesBruteForceWithAnOpenAxis) {
-  GasSpec g;
-  g.count = 300;
-  g.r_min = 50e-6;
-  g.r_max = 200e-6;
-  g.solid_fraction = 0.3;
-  g.speed = 2.0;
-  g.periodic = {true, false, true};
-  g.seed = 3;
+  const GasSpec g{.count = 300,
+                  .r_min = 50e-6,
+                  .r_max = 200e-6,
+                  .solid_fraction = 0.3,
+                  .speed = 2.0,
+                  .periodic = {true, false, true},
+                  .seed = 3};
   expect_contacts_match_brute_force(g, 6000, 200);
 }
 

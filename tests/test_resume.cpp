@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "dem_run_process.hpp"
 
@@ -17,10 +16,10 @@ namespace fs = std::filesystem;
 namespace {
 
 using gransweep::testing::comparable;
+using gransweep::testing::kill_after_first_checkpoint;
 using gransweep::testing::read_json;
 using gransweep::testing::spawn_dem_run;
 using gransweep::testing::wait_exit;
-using gransweep::testing::wait_for_file;
 
 TEST(Resume, SigkillThenResumeGivesTheBitwiseSameRun) {
   const fs::path dir = fs::temp_directory_path() / ("gransweep-resume-" + std::to_string(getpid()));
@@ -44,13 +43,9 @@ TEST(Resume, SigkillThenResumeGivesTheBitwiseSameRun) {
             0);
 
   const fs::path cut = dir / "cut";
-  const pid_t pid = spawn_dem_run({scene_path, "--out", cut.string(), "--quiet"});
   // Kill it some time after its first checkpoint, mid-way between checkpoints.
-  ASSERT_TRUE(wait_for_file(cut / "checkpoint.h5", std::chrono::seconds(120)))
-      << "no checkpoint appeared";
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  kill(pid, SIGKILL);
-  EXPECT_EQ(wait_exit(pid), -SIGKILL);
+  ASSERT_EQ(kill_after_first_checkpoint(scene_path, cut, std::chrono::milliseconds(300)), -SIGKILL)
+      << "no checkpoint appeared, or the run ended before the kill";
   ASSERT_FALSE(fs::exists(cut / "summary.json")) << "the run finished before it was killed";
 
   ASSERT_EQ(wait_exit(spawn_dem_run({"--resume", cut.string(), "--quiet"})), 0);

@@ -107,14 +107,13 @@ TEST_P(ContactLawExtremes, HeadOnImpactMatchesTheAnalyticRestitution) {
 // default dt_safety 0.15 of the (rolling-limited) stable step.
 TEST_P(ContactLawExtremes, FrictionalGasStaysFiniteAndClosesItsLedger) {
   const LawCase lc = GetParam();
-  GasSpec g;
-  g.count = 150;
-  g.r_min = 60e-6;
-  g.r_max = 150e-6;
-  g.solid_fraction = 0.3;
-  g.speed = 1.0;
-  g.spin = 2000.0;
-  g.seed = 17;
+  const GasSpec g{.count = 150,
+                  .r_min = 60e-6,
+                  .r_max = 150e-6,
+                  .solid_fraction = 0.3,
+                  .speed = 1.0,
+                  .spin = 2000.0,
+                  .seed = 17};
   auto [box, particles] = make_gas(g);
   ContactParams c;  // Table 1: mu_p = mu_r = mu_tw = 0.4, K_r = K_tw = 1e-2
   c.er = lc.er;

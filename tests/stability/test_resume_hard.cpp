@@ -25,12 +25,9 @@ TEST(ResumeHard, LongCyclicRunKilledAndResumedIsBitwiseTheUninterruptedOne) {
             0);
 
   const fs::path cut = dir / "cut";
-  const pid_t pid = spawn_dem_run({scene_path, "--out", cut.string(), "--quiet"});
-  ASSERT_TRUE(wait_for_file(cut / "checkpoint.h5", std::chrono::seconds(120)))
-      << "no checkpoint appeared";
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // past it, short of the next
-  kill(pid, SIGKILL);
-  EXPECT_EQ(wait_exit(pid), -SIGKILL);
+  // 100 ms: past the first checkpoint, short of the next.
+  ASSERT_EQ(kill_after_first_checkpoint(scene_path, cut, std::chrono::milliseconds(100)), -SIGKILL)
+      << "no checkpoint appeared, or the run ended before the kill";
   ASSERT_FALSE(fs::exists(cut / "summary.json")) << "the run finished before it was killed";
   const double resumed_from = read_checkpoint((cut / "checkpoint.h5").string()).meta["step"];
   std::printf("killed after the checkpoint of shear step %.0f of 38480\n", resumed_from);

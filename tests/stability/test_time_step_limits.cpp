@@ -84,14 +84,13 @@ LimitCase limit_case(const std::string& mode) {
 
 // Sixteen spheres (80-120 um) colliding in a small periodic box, with spin.
 std::pair<Box, Particles> small_gas() {
-  GasSpec g;
-  g.count = 16;
-  g.r_min = 80e-6;
-  g.r_max = 120e-6;
-  g.solid_fraction = 0.25;
-  g.speed = 1.0;
-  g.spin = 3000.0;
-  g.seed = 23;
+  const GasSpec g{.count = 16,
+                  .r_min = 80e-6,
+                  .r_max = 120e-6,
+                  .solid_fraction = 0.25,
+                  .speed = 1.0,
+                  .spin = 3000.0,
+                  .seed = 23};
   return make_gas(g);
 }
 
