@@ -15,6 +15,7 @@ struct ImpactOutcome {
   double dissipated_normal;
   double approach_energy;
   double balance_error;
+  double normal_loading_work;  // the paper's eq. 20 normal "dissipation"
 };
 
 // dt_fraction: dt in units of sqrt(m / K_u). phase in [0, 1) shifts the initial gap by
@@ -45,7 +46,7 @@ ImpactOutcome head_on(double er, double dt_fraction, double phase = 0.5) {
   EXPECT_TRUE(touched);
   const double v_rel_after = s.particles().v[1][0] - s.particles().v[0][0];
   return {v_rel_after / (2 * speed), s.ledger().dissipated().normal, approach,
-          s.ledger().balance_error()};
+          s.ledger().balance_error(), s.ledger().normal_loading_work};
 }
 
 TEST(HeadOnImpact, RestitutionAndDissipationMatchWaltonBraun) {
@@ -54,6 +55,14 @@ TEST(HeadOnImpact, RestitutionAndDissipationMatchWaltonBraun) {
   EXPECT_NEAR(o.dissipated_normal, 0.5 * o.approach_energy, 0.005 * 0.5 * o.approach_energy);
   EXPECT_LT(o.balance_error, 1e-3);
   RecordProperty("restitution", std::to_string(o.restitution));
+}
+
+// The paper's eq. 20 books the whole loading trapezoid as dissipated: in a head-on impact
+// that is all the approach energy (the virgin loading work), twice the true (1 - 1/E_r).
+TEST(HeadOnImpact, PaperEq20BooksTheWholeLoadingWork) {
+  const ImpactOutcome o = head_on(2.0, 0.02);
+  EXPECT_NEAR(o.normal_loading_work, o.approach_energy, 0.005 * o.approach_energy);
+  EXPECT_NEAR(o.normal_loading_work / o.dissipated_normal, 2.0, 0.02);
 }
 
 TEST(HeadOnImpact, ElasticSpringDissipatesNothing) {

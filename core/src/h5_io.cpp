@@ -24,7 +24,7 @@ constexpr int kFormatVersion = 1;
 
 // Lossless means every field is in the file: these fail to compile when a field is added
 // to one of the structs, so that it gets added to the layout (and the test) too.
-static_assert(sizeof(EnergyLedger) == 21 * sizeof(double), "update for_each_ledger_field");
+static_assert(sizeof(EnergyLedger) == 22 * sizeof(double), "update for_each_ledger_field");
 // ContactState::sliding is not written: it is derived, and set again by the next step.
 static_assert(sizeof(ContactState) == 15 * sizeof(double), "update the contact datasets");
 static_assert(sizeof(Particles) == 10 * sizeof(std::vector<double>), "update G/particles");
@@ -253,6 +253,7 @@ void for_each_ledger_field(L& l, F1 scalar, F4 modes) {
   modes("contact_work", l.contact_work);
   scalar("damped_normal", l.damped_normal);
   scalar("damped_tangential", l.damped_tangential);
+  scalar("normal_loading_work", l.normal_loading_work);
   scalar("max_abs_residual", l.max_abs_residual);
   scalar("max_scale", l.max_scale);
 }
@@ -272,8 +273,10 @@ EnergyLedger read_ledger(const H5::Group& g) {
   for_each_ledger_field(
       l,
       [&](const char* n, double& v) {
-        // Files written before gravity existed have no work_gravity: it was zero.
-        if (std::string(n) == "work_gravity" && !g.attrExists(n)) return void(v = 0);
+        // Files written before these diagnostics existed lack them: read as zero.
+        const std::string name = n;
+        if ((name == "work_gravity" || name == "normal_loading_work") && !g.attrExists(n))
+          return void(v = 0);
         read_attr(g, n, &v);
       },
       [&](const char* n, ModeEnergies& m) {

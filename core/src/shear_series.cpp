@@ -40,6 +40,9 @@ const ColumnDoc kColumns[] = {
     {"dissipated_twisting", "J", "dissipated by twisting, cumulative"},
     {"damped_normal", "J", "taken by the normal damper, cumulative"},
     {"damped_tangential", "J", "taken by the tangential damper, cumulative"},
+    {"normal_loading_work", "J",
+     "normal spring work over the steps in which the overlap grew, cumulative (what the "
+     "paper's eq. 20 books as normal dissipation; not part of the balance)"},
     {"residual", "J", "energy balance residual"},
     {"coordination", "1", "contacts per free particle (a platen contact counts once)"},
     {"sliding_fraction", "1", "fraction of contacts at their Coulomb limit"},
@@ -81,6 +84,7 @@ void ShearSeries::append(const ShearSample& s) {
                            D.twisting,
                            L.damped_normal,
                            L.damped_tangential,
+                           L.normal_loading_work,
                            L.residual(),
                            s.coordination,
                            s.sliding_fraction,
@@ -106,6 +110,9 @@ ShearSeries ShearSeries::from_arrays(const std::map<std::string, std::vector<dou
     auto it = arrays.find(c.name);
     if (it != arrays.end()) s.data_[c.name] = it->second;
   }
+  // A series written before normal_loading_work existed: that diagnostic reads as zero.
+  if (!s.data_.count("normal_loading_work") && s.data_.count("step"))
+    s.data_["normal_loading_work"].assign(s.data_["step"].size(), 0.0);
   return s;
 }
 
@@ -174,6 +181,14 @@ nlohmann::json ShearSeries::statistics(const Scene& scene, double h0, double amp
                             {"rolling", total > 0 ? dr / total : 0.0},
                             {"twisting", total > 0 ? dtw / total : 0.0}};
   out["damping_fraction"] = total > 0 ? damped / total : 0.0;
+  // The same split with the paper's eq. 20 accounting of the normal mode: every loading
+  // increment of the normal spring counted as dissipated (plus the normal damper).
+  const double eq20_normal = increment("normal_loading_work") + increment("damped_normal");
+  const double eq20_total = eq20_normal + dt_ + dr + dtw;
+  out["energy_fraction_eq20"] = {{"normal", eq20_total > 0 ? eq20_normal / eq20_total : 0.0},
+                                 {"tangential", eq20_total > 0 ? dt_ / eq20_total : 0.0},
+                                 {"rolling", eq20_total > 0 ? dr / eq20_total : 0.0},
+                                 {"twisting", eq20_total > 0 ? dtw / eq20_total : 0.0}};
 
   // Peak slip friction over the whole run.
   const auto& mu = data_.at("mu_s_eff");

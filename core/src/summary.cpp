@@ -35,6 +35,7 @@ nlohmann::json energy_json(const EnergyLedger& l) {
           {"stored", modes_json(l.stored)},
           {"dissipated", modes_json(l.dissipated())},
           {"damped", {{"normal", l.damped_normal}, {"tangential", l.damped_tangential}}},
+          {"normal_loading_work", l.normal_loading_work},
           {"residual", l.residual()},
           {"balance_error", l.balance_error()}};
 }

@@ -283,6 +283,7 @@ void System::compute_contacts(double spring_dt) {
           sums.stored += out.stored;
           sums.damped_normal += out.damped_normal;
           sums.damped_tangential += out.damped_tangential;
+          sums.normal_loading_work += out.normal_loading_work;
         }
         if constexpr (kVirial) sums.virial += d * out.force_a.transpose();
         const double r_small = std::min(a.r, b.r);
@@ -411,12 +412,13 @@ void System::measure_kinetic() {
 
 void System::update_ledger(bool initial) {
   ModeEnergies work, stored;
-  double damped_n = 0, damped_t = 0;
+  double damped_n = 0, damped_t = 0, loading_n = 0;
   for (const auto& s : chunks_) {
     work += s.work;
     stored += s.stored;
     damped_n += s.damped_normal;
     damped_t += s.damped_tangential;
+    loading_n += s.normal_loading_work;
   }
   // Kinetic energy, reduced over fixed particle chunks (summed where it was measured).
   ledger_.kinetic_translational = 0;
@@ -433,6 +435,7 @@ void System::update_ledger(bool initial) {
     ledger_.contact_work += work;
     ledger_.damped_normal += damped_n;
     ledger_.damped_tangential += damped_t;
+    ledger_.normal_loading_work += loading_n;
   }
   ledger_.track_extremes();
 }

@@ -89,6 +89,9 @@ template <class Fx>
   if constexpr (Fx::ledger) {
     out.work.normal = 0.5 * (s.fn_prev + fn) * d_delta;
     out.stored.normal = fn * fn * law.half_inv_ku;
+    // The paper's eq. 20 books every loading increment as dissipated; kept beside the
+    // ledger (not in it) so the two accountings can be compared on one run.
+    if (d_delta > 0) out.normal_loading_work = out.work.normal;
   }
   const bool off_virgin = in.delta < s.delta_max;
 

@@ -27,6 +27,11 @@ struct EnergyLedger {
   ModeEnergies contact_work;  // cumulative work done on the contact springs, per mode
   double damped_normal = 0;
   double damped_tangential = 0;
+  // Diagnostic, not part of the balance: the normal spring's work summed over the steps
+  // in which the overlap grew, on either branch. The paper's eq. 20 books this as the
+  // normal dissipation, although 1/E_r of virgin loading work (and all reload work) is
+  // stored and given back on unloading.
+  double normal_loading_work = 0;
   double max_abs_residual = 0;  // over the run
   double max_scale = 0;         // largest energy scale seen over the run
 
