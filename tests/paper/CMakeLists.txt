@@ -1,0 +1,16 @@
+# Paper validation (issue 7): a few small shear runs that assert the findings of the
+# paper that follow from the physics. One ctest entry (not one per TEST) so the runs are
+# made once and shared by every assertion; ctest -L paper runs it alone.
+add_executable(gransweep_paper_tests
+  ../stability/stability_support.cpp
+  test_paper_trends.cpp
+)
+target_include_directories(gransweep_paper_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests
+                           ${CMAKE_SOURCE_DIR}/tests/stability)
+target_link_libraries(gransweep_paper_tests PRIVATE gransweep_core GTest::gtest_main)
+target_compile_definitions(gransweep_paper_tests PRIVATE
+  DEM_RUN_PATH="$<TARGET_FILE:dem-run>"
+  GRANSWEEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME PaperTrends COMMAND gransweep_paper_tests)
+set_tests_properties(PaperTrends PROPERTIES TIMEOUT 900 LABELS paper
+                     ENVIRONMENT OMP_NUM_THREADS=1)
