@@ -168,4 +168,21 @@ TEST(DemRunCli, PrepareOnlyWritesTheSpecimenAndASpecimenSummary) {
   EXPECT_EQ(std::system(diff.c_str()), 0);
 }
 
+// A preparation that cannot settle within max_steps is final (exit 3, which dem-sweep does
+// not retry), and the message names the criteria and the scene keys that set them.
+TEST(DemRunCli, PreparationThatDoesNotSettleExitsThreeNamingTheKeys) {
+  const fs::path dir = fresh_dir("unsettled");
+  const nlohmann::json scene = {
+      {"kind", "simple_shear"},
+      {"specimen", {{"scale", 0.03}, {"preparation", {{"max_steps", 50}}}}},
+      {"numerics", {{"rotational_inertia_scale", 100}}}};
+  const Outcome o = dem_run(write_scene(dir, scene).string() + " --out " + (dir / "run").string() +
+                                " --prepare-only --quiet",
+                            dir);
+  EXPECT_EQ(o.exit_code, 3) << o.err;
+  EXPECT_NE(o.err.find("did not reach equilibrium in 50 steps"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("/specimen/preparation/stress_tolerance"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(dir / "run/specimen.h5"));
+}
+
 }  // namespace

@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "gransweep/errors.hpp"
 #include "gransweep/free_run.hpp"
 
 namespace gransweep {
@@ -185,6 +186,21 @@ std::string describe(const Criteria& c) {
   return buf;
 }
 
+// A preparation that does not settle is a property of the scene, not a transient fault:
+// a NumericalFailure (dem-run exit 3, not retried by dem-sweep) naming the criteria and
+// the keys that control them. Seen with rough preparations (mu_p 0.8): forces balance
+// to 1e-12 while force-free particles keep kinetic/stored near 1e-3.
+NumericalFailure not_settled(const char* stage, const Preparation& prep, const Criteria& c) {
+  char limits[200];
+  std::snprintf(limits, sizeof limits, "limits %.3g, %.3g, %.3g", prep.stress_tolerance,
+                prep.unbalanced_force_ratio, prep.kinetic_ratio);
+  return NumericalFailure("specimen preparation: " + std::string(stage) +
+                          " did not reach equilibrium in " + std::to_string(prep.max_steps) +
+                          " steps (" + describe(c) + "; " + limits +
+                          " from /specimen/preparation/stress_tolerance, "
+                          "unbalanced_force_ratio, kinetic_ratio; or raise max_steps)");
+}
+
 }  // namespace
 
 PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProgress& progress) {
@@ -219,10 +235,7 @@ PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProg
       if (c.met(prep)) break;
     }
   }
-  if (!c.met(prep))
-    throw std::runtime_error(
-        "specimen preparation: periodic consolidation did not reach equilibrium in " +
-        std::to_string(prep.max_steps) + " steps (" + describe(c) + ")");
+  if (!c.met(prep)) throw not_settled("periodic consolidation", prep, c);
   const std::uint64_t consolidation_steps = steps;
 
   // Stage 3: cut the platens and settle under the top-platen servo.
@@ -254,10 +267,7 @@ PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProg
       if (steps >= kMinSettleSteps && c.met(prep)) break;
     }
   }
-  if (!c.met(prep))
-    throw std::runtime_error(
-        "specimen preparation: settling under the platen did not reach equilibrium in " +
-        std::to_string(prep.max_steps) + " steps (" + describe(c) + ")");
+  if (!c.met(prep)) throw not_settled("settling under the platen", prep, c);
 
   // Bring everything to rest: the shear phase starts from a static specimen.
   SystemState state = sys.export_state();
