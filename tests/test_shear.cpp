@@ -3,10 +3,13 @@
 // with mu_p, cyclic runs report per-cycle statistics, and the output files hold what
 // the docs say. The specimen is prepared once and shared through its HDF5 file.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
 
 #include "gransweep/json_schema.hpp"
 #include "gransweep/scene.hpp"
@@ -45,6 +48,27 @@ nlohmann::json run(const std::string& name, const nlohmann::json& scene_json) {
 const nlohmann::json& base_run() {
   static const nlohmann::json summary = run("base", base_scene());
   return summary;
+}
+
+// Dimensions of dataset `path` in HDF5 file `file`; empty if it does not exist.
+std::string dataset_dims(const fs::path& file, const std::string& path) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return {};
+  std::string out;
+  if (H5Lexists(f, path.c_str(), H5P_DEFAULT) > 0) {
+    const hid_t d = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
+    const hid_t space = H5Dget_space(d);
+    hsize_t dims[8];
+    const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
+    for (int k = 0; k < rank; ++k) {
+      if (k) out += ' ';  // two steps: GCC 12 warns (-Wrestrict) on " " + std::string
+      out += std::to_string(dims[k]);
+    }
+    H5Sclose(space);
+    H5Dclose(d);
+  }
+  H5Fclose(f);
+  return out;
 }
 
 nlohmann::json with_specimen(nlohmann::json scene) {
@@ -145,7 +169,21 @@ TEST(SimpleShear, SeriesAndSnapshotsOpenWithH5dump) {
   for (const char* name : {"positions", "radius", "velocities", "stress", "sigma_max"})
     EXPECT_NE(snap.find("DATASET \"" + std::string(name) + "\""), std::string::npos) << name;
   EXPECT_TRUE(fs::exists(dir / "snapshot_001.xmf"));
-  EXPECT_TRUE(fs::exists(dir / "snapshots.xmf"));
+  // What ParaView's XDMF reader follows: every HDF DataItem of the temporal collection
+  // names a dataset that exists in its file with the stated dimensions.
+  std::ifstream xin(dir / "snapshots.xmf");
+  std::stringstream xmf;
+  xmf << xin.rdbuf();
+  const std::string text = xmf.str();
+  const std::regex item("<DataItem Dimensions=\"([0-9 ]+)\"[^>]*Format=\"HDF\">([^:<]+):(/[^<]+)<");
+  int items = 0;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), item); it != std::sregex_iterator();
+       ++it, ++items) {
+    const std::smatch& m = *it;
+    EXPECT_EQ(dataset_dims(dir / m[2].str(), m[3].str()), m[1].str()) << m[0].str();
+  }
+  EXPECT_GE(items, 2 * 6);  // two snapshots, ids + positions + attributes each
+  EXPECT_NE(text.find("CollectionType=\"Temporal\""), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "checkpoint.h5"));  // removed once the run completed
 }
 
