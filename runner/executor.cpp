@@ -385,6 +385,14 @@ class Runner {
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     const pid_t parent = ::getpid();
+    // SIGINT and SIGTERM stay blocked across fork: a signal sent to the new worker before
+    // it drops the runner's handlers must not be caught by a copy of them (and lost);
+    // it stays pending and acts with the default disposition once unblocked.
+    sigset_t stop_signals, saved_mask;
+    sigemptyset(&stop_signals);
+    sigaddset(&stop_signals, SIGINT);
+    sigaddset(&stop_signals, SIGTERM);
+    ::sigprocmask(SIG_BLOCK, &stop_signals, &saved_mask);
     const pid_t pid = ::fork();
     if (pid == 0) {
       // Own process group (a terminal's Ctrl-C reaches the runner only, which stops the
@@ -398,12 +406,14 @@ class Runner {
       ::dup2(fd, STDERR_FILENO);
       ::signal(SIGINT, SIG_DFL);
       ::signal(SIGTERM, SIG_DFL);
+      ::sigprocmask(SIG_SETMASK, &saved_mask, nullptr);
       ::execv(argv[0], argv.data());
       const char msg[] = "dem-sweep: cannot execute dem-run\n";
       if (::write(STDERR_FILENO, msg, sizeof msg - 1) < 0) {
       }
       ::_exit(127);
     }
+    ::sigprocmask(SIG_SETMASK, &saved_mask, nullptr);
     ::close(fd);
     if (pid < 0) {
       mark(hash, "pending", std::nullopt, std::string("fork: ") + std::strerror(errno), true);
