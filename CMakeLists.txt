@@ -20,7 +20,24 @@ if(GRANSWEEP_ARCH)
   add_compile_options(-march=${GRANSWEEP_ARCH})
 endif()
 
+# Sanitizers for the whole build, e.g. -DGRANSWEEP_SANITIZE=address,undefined
+# (scripts/test-sanitizers). UBSan stops at the first finding instead of printing on.
+set(GRANSWEEP_SANITIZE "" CACHE STRING "comma-separated -fsanitize= list (empty: none)")
+if(GRANSWEEP_SANITIZE)
+  add_compile_options(-fsanitize=${GRANSWEEP_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${GRANSWEEP_SANITIZE})
+  set(GRANSWEEP_TIMEOUT_FACTOR 5)  # instrumented code runs several times slower
+else()
+  set(GRANSWEEP_TIMEOUT_FACTOR 1)
+endif()
+
 add_compile_options(-Wall -Wextra)
+if(GRANSWEEP_SANITIZE)
+  # GCC 12 warns maybe-uninitialized inside std::regex and std::function once the code
+  # is instrumented (a known false positive of -fsanitize); the normal build keeps it.
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
 if(GRANSWEEP_WERROR)
   add_compile_options(-Werror)
 endif()

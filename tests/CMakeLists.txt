@@ -21,5 +21,6 @@ add_dependencies(gransweep_tests dem-run)
 include(GoogleTest)
 # One OpenMP thread per test process: ctest runs two tests at once on two cores, and
 # the determinism test sets its own thread counts.
+math(EXPR test_timeout "600 * ${GRANSWEEP_TIMEOUT_FACTOR}")
 gtest_discover_tests(gransweep_tests DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
+                     PROPERTIES TIMEOUT ${test_timeout} ENVIRONMENT OMP_NUM_THREADS=1)

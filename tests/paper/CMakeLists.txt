@@ -11,6 +11,7 @@ target_link_libraries(gransweep_paper_tests PRIVATE gransweep_core GTest::gtest_
 target_compile_definitions(gransweep_paper_tests PRIVATE
   DEM_RUN_PATH="$<TARGET_FILE:dem-run>"
   GRANSWEEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+math(EXPR test_timeout "900 * ${GRANSWEEP_TIMEOUT_FACTOR}")
 add_test(NAME PaperTrends COMMAND gransweep_paper_tests)
-set_tests_properties(PaperTrends PROPERTIES TIMEOUT 900 LABELS paper
+set_tests_properties(PaperTrends PROPERTIES TIMEOUT ${test_timeout} LABELS paper
                      ENVIRONMENT OMP_NUM_THREADS=1)

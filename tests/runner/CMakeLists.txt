@@ -9,8 +9,9 @@ target_compile_definitions(gransweep_runner_tests PRIVATE
   GRANSWEEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(gransweep_runner_tests dem-sweep)
 include(GoogleTest)
+math(EXPR test_timeout "300 * ${GRANSWEEP_TIMEOUT_FACTOR}")
 gtest_discover_tests(gransweep_runner_tests DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
+                     PROPERTIES TIMEOUT ${test_timeout} ENVIRONMENT OMP_NUM_THREADS=1)
 
 # dem-sweep query, results_by_params and the --where parser.
 target_sources(gransweep_runner_tests PRIVATE test_query.cpp test_query_where.cpp)

@@ -21,5 +21,6 @@ target_compile_definitions(gransweep_stability_tests PRIVATE
 add_dependencies(gransweep_stability_tests dem-run)
 include(GoogleTest)
 # One OpenMP thread per test process, as in tests/: ctest runs two at once on two cores.
+math(EXPR test_timeout "300 * ${GRANSWEEP_TIMEOUT_FACTOR}")
 gtest_discover_tests(gransweep_stability_tests DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 300 LABELS stability ENVIRONMENT OMP_NUM_THREADS=1)
+                     PROPERTIES TIMEOUT ${test_timeout} LABELS stability ENVIRONMENT OMP_NUM_THREADS=1)
