@@ -168,6 +168,18 @@ TEST(DemRunCli, PrepareOnlyWritesTheSpecimenAndASpecimenSummary) {
   EXPECT_EQ(std::system(diff.c_str()), 0);
 }
 
+// A specimen file that does not exist is invalid input (exit 2), named by its pointer.
+TEST(DemRunCli, MissingSpecimenFileExitsTwoNamingThePointer) {
+  const fs::path dir = fresh_dir("nospecimen");
+  const nlohmann::json scene = {{"kind", "simple_shear"},
+                                {"specimen", {{"scale", 0.03}, {"file", "nope.h5"}}}};
+  const Outcome o = dem_run(
+      write_scene(dir, scene).string() + " --out " + (dir / "run").string() + " --quiet", dir);
+  EXPECT_EQ(o.exit_code, 2) << o.err;
+  EXPECT_NE(o.err.find("/specimen/file: no such specimen file:"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("nope.h5"), std::string::npos) << o.err;
+}
+
 // A preparation that cannot settle within max_steps is final (exit 3, which dem-sweep does
 // not retry), and the message names the criteria and the scene keys that set them.
 TEST(DemRunCli, PreparationThatDoesNotSettleExitsThreeNamingTheKeys) {

@@ -309,6 +309,12 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
   } else {
     SystemState state;
     if (!scene.specimen.file.empty()) {
+      // A missing specimen is bad input (exit 2, not retried), not a transient failure.
+      if (!fs::is_regular_file(scene.specimen.file)) {
+        std::string error = "/specimen/file: no such specimen file: ";
+        error += scene.specimen.file;
+        throw InvalidInput({error});
+      }
       Specimen sp = read_specimen(scene.specimen.file);
       state = std::move(sp.state);
       specimen_info = sp.meta;
