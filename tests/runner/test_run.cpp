@@ -264,7 +264,8 @@ TEST(DemSweepRun, ShearJobAndResumeFromCheckpoint) {
   // Kill the runner (its worker dies with it) once a checkpoint exists, then run again.
   const pid_t runner = spawn_dem_sweep(run_args(db, 1, {"--quiet"}), dir / "run.log");
   const fs::path checkpoint = runs_dir(db) / hash / "checkpoint.h5";
-  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  // Generous: the wait ends when the file appears; a sanitizer build needs ~40 s for it.
+  const auto deadline = Clock::now() + std::chrono::seconds(120);
   while (!fs::exists(checkpoint) && Clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
