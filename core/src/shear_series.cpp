@@ -175,20 +175,22 @@ nlohmann::json ShearSeries::statistics(const Scene& scene, double h0, double amp
   const double dt_ = increment("dissipated_tangential") + increment("damped_tangential");
   const double dr = increment("dissipated_rolling"), dtw = increment("dissipated_twisting");
   const double damped = increment("damped_normal") + increment("damped_tangential");
+  // Each mode's share of the total; all zero when nothing was dissipated.
+  auto split = [&](double normal) {
+    const double total = normal + dt_ + dr + dtw;
+    auto share = [&](double x) { return total > 0 ? x / total : 0.0; };
+    return nlohmann::json{{"normal", share(normal)},
+                          {"tangential", share(dt_)},
+                          {"rolling", share(dr)},
+                          {"twisting", share(dtw)}};
+  };
+  out["energy_fraction"] = split(dn);
   const double total = dn + dt_ + dr + dtw;
-  out["energy_fraction"] = {{"normal", total > 0 ? dn / total : 0.0},
-                            {"tangential", total > 0 ? dt_ / total : 0.0},
-                            {"rolling", total > 0 ? dr / total : 0.0},
-                            {"twisting", total > 0 ? dtw / total : 0.0}};
   out["damping_fraction"] = total > 0 ? damped / total : 0.0;
   // The same split with the paper's eq. 20 accounting of the normal mode: every loading
   // increment of the normal spring counted as dissipated (plus the normal damper).
-  const double eq20_normal = increment("normal_loading_work") + increment("damped_normal");
-  const double eq20_total = eq20_normal + dt_ + dr + dtw;
-  out["energy_fraction_eq20"] = {{"normal", eq20_total > 0 ? eq20_normal / eq20_total : 0.0},
-                                 {"tangential", eq20_total > 0 ? dt_ / eq20_total : 0.0},
-                                 {"rolling", eq20_total > 0 ? dr / eq20_total : 0.0},
-                                 {"twisting", eq20_total > 0 ? dtw / eq20_total : 0.0}};
+  out["energy_fraction_eq20"] =
+      split(increment("normal_loading_work") + increment("damped_normal"));
 
   // Peak slip friction over the whole run.
   const auto& mu = data_.at("mu_s_eff");
