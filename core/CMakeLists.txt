@@ -17,6 +17,8 @@ add_library(gransweep_core
   src/shear_series.cpp
   src/shear_run.cpp
   src/window_stats.cpp
+  src/sha256.cpp
+  src/run_outputs.cpp
 )
 target_include_directories(gransweep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${VALIJSON_INCLUDE_DIR})

@@ -20,7 +20,6 @@ add_custom_command(
 add_custom_target(gransweep_runner_embed DEPENDS ${GRANSWEEP_RUNNER_EMBED})
 
 add_library(gransweep_runner
-  sha256.cpp
   resolved_scene.cpp
   sweep_spec.cpp
   campaign_db.cpp

@@ -1,6 +1,7 @@
 #include "campaign_db.hpp"
 
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -119,9 +120,25 @@ CampaignDb CampaignDb::open(const std::string& path, bool read_only) {
   if (read_only) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw DbError("no database at \"" + path + "\"");
-    const std::string uri = "file:" + uri_path(path) + "?mode=ro";
+    // Without a -wal file and with a directory nobody here can write (a read-only
+    // filesystem), SQLite cannot create the -shm it needs: read the file as immutable.
+    // (A read-only reader of a writable WAL database leaves the -wal and -shm files
+    // behind; the next writer to close removes them.)
+    const std::string dir = std::filesystem::absolute(path).parent_path().string();
+    const bool immutable =
+        ::access(dir.c_str(), W_OK) != 0 && !std::filesystem::exists(path + "-wal", ec);
+    const std::string uri =
+        "file:" + uri_path(path) + (immutable ? "?mode=ro&immutable=1" : "?mode=ro");
     rc = sqlite3_open_v2(uri.c_str(), &db, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
   } else {
+    std::error_code ec;
+    const std::string dir = std::filesystem::absolute(path).parent_path().string();
+    if (std::filesystem::exists(path, ec) &&
+        (::access(path.c_str(), W_OK) != 0 || ::access(dir.c_str(), W_OK) != 0)) {
+      throw DbError("the database \"" + path +
+                    "\" is read-only (no write permission on it or its directory, or a "
+                    "read-only filesystem): submit, run, retry and cancel must write it");
+    }
     rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
   }
   CampaignDb out(db);  // closes db whatever happens next
@@ -149,6 +166,10 @@ CampaignDb CampaignDb::open(const std::string& path, bool read_only) {
       throw DbError("cannot switch \"" + path + "\" to WAL mode");
     }
   }  // finalised: no statement may be in progress at COMMIT
+  // In WAL mode NORMAL loses no committed transaction when a process crashes, only the
+  // last ones at a power cut, which the runner redoes from the run directories (their
+  // summary.json is fsynced before the worker exits). FULL would fsync every commit.
+  out.exec("PRAGMA synchronous = NORMAL");
   if (version == 0) out.init_schema();
   return out;
 }

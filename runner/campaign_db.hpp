@@ -81,8 +81,9 @@ struct CampaignStatus {
 
 class CampaignDb {
  public:
-  // Opens (read-write: creating the file and the schema when needed) or, read-only,
-  // an existing database through a mode=ro URI. Throws DbError.
+  // Opens (read-write: creating the file and the schema when needed; a database that
+  // cannot be written is refused) or, read-only, an existing database through a mode=ro
+  // URI (immutable on a read-only filesystem). Throws DbError.
   static CampaignDb open(const std::string& path, bool read_only = false);
   ~CampaignDb();
   CampaignDb(CampaignDb&&) noexcept;

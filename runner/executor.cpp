@@ -21,6 +21,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -92,12 +93,50 @@ std::vector<std::string> process_args(long pid) {
   return out;
 }
 
-// A dem-run process working in run_dir (so a recycled pid is never killed by mistake).
+// A dem-run process whose --out or --resume is run_dir (so a recycled pid is never
+// killed by mistake).
 bool is_worker_of(long pid, const std::string& run_dir) {
   const auto args = process_args(pid);
-  if (args.empty() || fs::path(args[0]).filename() != "dem-run") return false;
-  return std::any_of(args.begin(), args.end(),
-                     [&](const std::string& a) { return a.find(run_dir) != std::string::npos; });
+  if (run_dir.empty() || args.empty() || fs::path(args[0]).filename() != "dem-run") return false;
+  for (std::size_t i = 1; i + 1 < args.size(); ++i) {
+    if ((args[i] == "--out" || args[i] == "--resume") && args[i + 1] == run_dir) return true;
+  }
+  return false;
+}
+
+bool is_job_hash(const std::string& h) {
+  return h.size() == 64 && std::all_of(h.begin(), h.end(), [](char c) {
+           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+         });
+}
+
+// Sleeps up to `timeout`, or until a worker exits (SIGCHLD, blocked by run_local so it
+// is taken here) or a stop signal arrives: a finished job's successor starts at once.
+void wait_for_child_or(std::chrono::milliseconds timeout) {
+  sigset_t child;
+  sigemptyset(&child);
+  sigaddset(&child, SIGCHLD);
+  const timespec ts{0, static_cast<long>(timeout.count()) * 1000000L};
+  ::sigtimedwait(&child, nullptr, &ts);
+}
+
+// "killed by SIGXFSZ (File size limit exceeded)": the first line of a killed job's error.
+std::string killed_by(int sig) {
+  const char* abbrev = ::sigabbrev_np(sig);
+  const char* what = ::strsignal(sig);
+  return std::string("killed by ") +
+         (abbrev ? std::string("SIG") + abbrev : "signal " + std::to_string(sig)) +
+         (what ? std::string(" (") + what + ")" : std::string());
+}
+
+// Leftovers of an attempt that was killed: the temporary files of its atomic writes
+// (name.tmp, name.tmp.PID). Only called while no worker of the job runs.
+void remove_partial_files(const fs::path& run_dir) {
+  static const std::regex partial(R"(.*\.tmp(\.[0-9]+)?)");
+  std::error_code ec;
+  for (fs::directory_iterator it(run_dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (std::regex_match(it->path().filename().string(), partial)) fs::remove(it->path(), ec);
+  }
 }
 
 // The last `lines` lines of worker.log written by the latest attempt (after its header).
@@ -179,7 +218,7 @@ class Runner {
       }
       progress(false);
       if (idle && !o_.follow && counts()["pending"] == 0) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      wait_for_child_or(std::chrono::milliseconds(20));
     }
     if (g_stop_signal) {
       stop_workers();
@@ -286,12 +325,16 @@ class Runner {
     {
       Transaction t(db_);
       for (const char* dep_state : {"failed", "cancelled"}) {
-        Statement u(db_.handle(), sql("UPDATE jobs SET state = ?2, exit_code = NULL, "
-                                      "error = 'specimen job ' || depends_on || ' ' || ?2, "
-                                      "finished = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') "
-                                      "WHERE state = 'pending' AND depends_on IN "
-                                      "(SELECT hash FROM jobs WHERE state = ?2) AND ")
-                                      .c_str());
+        Statement u(
+            db_.handle(),
+            sql("UPDATE jobs SET state = ?2, exit_code = NULL, "
+                "error = 'specimen job ' || depends_on || ' ' || ?2 || coalesce(char(10) || "
+                "(SELECT s.error FROM jobs s WHERE s.hash = "
+                "jobs.depends_on), ''), "
+                "finished = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') "
+                "WHERE state = 'pending' AND depends_on IN "
+                "(SELECT hash FROM jobs WHERE state = ?2) AND ")
+                .c_str());
         u.bind(1, o_.campaign).bind(2, std::string(dep_state));
         u.run();
       }
@@ -329,9 +372,27 @@ class Runner {
   // a result already, now ingested) or could not be started (then it failed).
   bool start(const std::string& hash, const std::string& scene_json, long long attempt,
              bool specimen_job, const std::string& depends_on) {
+    // The hashes become path components: anything but 64 hex digits (a database edited
+    // by hand, or from elsewhere) could name a directory outside <db>.runs.
+    for (const std::string* h : {&hash, &depends_on}) {
+      if ((h == &hash || !h->empty()) && !is_job_hash(*h)) {
+        mark(hash, "failed", std::nullopt,
+             "the database holds an invalid job hash \"" + h->substr(0, 80) +
+                 "\" (64 lower-case hex digits expected); refusing to use it as a path");
+        return false;
+      }
+    }
     const fs::path dir = runs_root_ / hash;
     std::error_code ec;
     fs::create_directories(dir, ec);
+    // A run directory must be a real directory inside <db>.runs, not a symlink to
+    // somewhere else (the runner deletes and writes files in it).
+    if (fs::is_symlink(runs_root_ / hash, ec) || !fs::is_directory(fs::symlink_status(dir, ec))) {
+      mark(hash, "failed", std::nullopt,
+           "the run directory " + dir.string() + " is a symlink or not a directory; refusing it");
+      return false;
+    }
+    remove_partial_files(dir);  // of an attempt that was killed
     // A result already there (the runner died between the worker finishing and the
     // ingest): ingest it instead of running again, if this code version produced it.
     if (fs::exists(dir / "summary.json")) {
@@ -369,7 +430,8 @@ class Runner {
     args.insert(args.end(), {"--quiet", "--threads", std::to_string(threads_)});
 
     const fs::path log = dir / "worker.log";
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    const int fd =
+        ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0644);
     if (fd < 0) {
       mark(hash, "failed", std::nullopt,
            "cannot open " + log.string() + ": " + std::strerror(errno));
@@ -406,6 +468,7 @@ class Runner {
       ::dup2(fd, STDERR_FILENO);
       ::signal(SIGINT, SIG_DFL);
       ::signal(SIGTERM, SIG_DFL);
+      sigdelset(&saved_mask, SIGCHLD);  // the runner's own block of SIGCHLD
       ::sigprocmask(SIG_SETMASK, &saved_mask, nullptr);
       ::execv(argv[0], argv.data());
       const char msg[] = "dem-sweep: cannot execute dem-run\n";
@@ -476,6 +539,22 @@ class Runner {
   void finish(const Worker& w, int status) {
     const bool exited = WIFEXITED(status);
     const long long code = exited ? WEXITSTATUS(status) : -static_cast<long long>(WTERMSIG(status));
+    if (!exited) remove_partial_files(w.run_dir);  // a killed worker cannot clean up
+    if (w.cancelled) {
+      // The user's cancel stands even if the run finished meanwhile: its summary.json
+      // stays in the run directory, and a retry or resubmission ingests it unrun.
+      Statement u(
+          db_.handle(),
+          "UPDATE jobs SET exit_code = ?, error = ? WHERE hash = ? AND state = 'cancelled'");
+      u.bind(1, code)
+          .bind(2, std::string(exited && code == 0
+                                   ? "cancelled while running (it finished; its result is kept "
+                                     "in the run directory)"
+                                   : "cancelled while running"))
+          .bind(3, w.hash);
+      u.run();
+      return;
+    }
     if (exited && code == 0) {
       try {
         ingest_summary(db_, w.hash, w.scene_json, read_summary(w.run_dir));
@@ -485,17 +564,10 @@ class Runner {
       }
       return;
     }
-    const std::string tail = log_tail(w.run_dir / "worker.log");
+    std::string tail = log_tail(w.run_dir / "worker.log");
+    if (!exited) tail = killed_by(WTERMSIG(status)) + (tail.empty() ? "" : "\n" + tail);
     if (w.stopping) {
       mark(w.hash, "pending", code, tail, /*undo_claim=*/true);
-      return;
-    }
-    if (w.cancelled) {
-      Statement u(db_.handle(),
-                  "UPDATE jobs SET exit_code = ?, error = 'cancelled while running' "
-                  "WHERE hash = ? AND state = 'cancelled'");
-      u.bind(1, code).bind(2, w.hash);
-      u.run();
       return;
     }
     // A failed resume may be the checkpoint's fault: the next attempt starts afresh.
@@ -627,6 +699,10 @@ int run_local(const RunOptions& options) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
+  sigset_t child;  // taken synchronously by wait_for_child_or
+  sigemptyset(&child);
+  sigaddset(&child, SIGCHLD);
+  ::sigprocmask(SIG_BLOCK, &child, nullptr);
   Runner runner(options, dem_run, db);
   return runner.run();
 }

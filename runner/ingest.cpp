@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "campaign_db.hpp"
+#include "gransweep/run_outputs.hpp"
 
 namespace gransweep::runner {
 namespace {
@@ -44,6 +45,13 @@ std::string string_at(const nlohmann::json& j, const char* a, const char* b) {
 RunSummary read_summary(const std::filesystem::path& run_dir) {
   const std::filesystem::path path = run_dir / "summary.json";
   const std::string prefix = "summary.json missing or unreadable: ";
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxSummaryBytes) {
+    throw SummaryError(prefix + path.string() + " is " + std::to_string(bytes) +
+                       " bytes, more than the " + std::to_string(kMaxSummaryBytes) +
+                       " a run summary may have");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SummaryError(prefix + "cannot open " + path.string());
   std::ostringstream text;
@@ -60,6 +68,12 @@ RunSummary read_summary(const std::filesystem::path& run_dir) {
     if (!out.json.contains(key)) {
       throw SummaryError(prefix + path.string() + ": no \"" + key + "\" (not a run summary)");
     }
+  }
+  // The files the run wrote must be there as it wrote them (a disk fault, a truncating
+  // copy, a stray write would otherwise be ingested as a good result).
+  if (const auto outputs = out.json.find("outputs"); outputs != out.json.end()) {
+    const std::string problem = check_outputs(run_dir.string(), *outputs);
+    if (!problem.empty()) throw SummaryError(problem + " (in " + run_dir.string() + ")");
   }
   return out;
 }

@@ -8,6 +8,7 @@
 // between the worker finishing and the ingest only means the next runner ingests again.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -17,8 +18,9 @@ namespace gransweep::runner {
 
 class CampaignDb;
 
-// summary.json is missing, not JSON, or not a run summary. what() is the reason as
-// stored in jobs.error: "summary.json missing or unreadable: ...".
+// summary.json is missing, not JSON, or not a run summary ("summary.json missing or
+// unreadable: ..."), or an output file it lists is missing, truncated or corrupt
+// ("series.h5 is corrupt: ..."). what() is the reason as stored in jobs.error.
 class SummaryError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -28,6 +30,10 @@ struct RunSummary {
   nlohmann::json json;
   std::string text;
 };
+
+// A summary is a few kB (a free scene's final_state up to a few MB); anything larger is
+// not one, and is not read into memory.
+constexpr std::uintmax_t kMaxSummaryBytes = 64ull << 20;
 
 // Reads and checks <run_dir>/summary.json. Throws SummaryError.
 RunSummary read_summary(const std::filesystem::path& run_dir);

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "sha256.hpp"
+#include "gransweep/sha256.hpp"
 
 namespace gransweep::runner {
 namespace {

@@ -14,7 +14,7 @@ namespace gransweep::runner {
 bool RunnerLock::acquire(const std::string& db_path, long* holder) {
   const std::string path = lock_path(db_path);
   // O_CLOEXEC: workers must not inherit the lock (an orphan would keep it).
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd < 0) {
     throw std::runtime_error("cannot open the lock file \"" + path + "\": " + std::strerror(errno));
   }

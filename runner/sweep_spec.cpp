@@ -18,8 +18,8 @@
 #include "gransweep/json_schema.hpp"
 #include "gransweep/runner_embedded.hpp"
 #include "gransweep/scene.hpp"
+#include "gransweep/sha256.hpp"
 #include "resolved_scene.hpp"
-#include "sha256.hpp"
 
 namespace gransweep::runner {
 namespace {

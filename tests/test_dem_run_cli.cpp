@@ -104,6 +104,19 @@ TEST(DemRunCli, DtAboveTheStableStepIsRefused) {
   EXPECT_NE(o.err.find("rolling"), std::string::npos) << o.err;
 }
 
+// A run of more than kMaxRunSteps steps is refused before it starts (run_limits.hpp).
+TEST(DemRunCli, RunLongerThanTheStepCapIsRefused) {
+  const fs::path dir = fresh_dir("steps");
+  nlohmann::json scene = pair_scene();
+  scene["time"] = {{"duration", 1e3}};  // ~1e11 steps of ~1e-8 s
+  const Outcome o =
+      dem_run(write_scene(dir, scene).string() + " --out " + (dir / "run").string(), dir);
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find("error: /time/duration: 1000 s takes "), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("above the limit of 1e+10 steps per run"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(dir / "run" / "summary.json"));
+}
+
 TEST(DemRunCli, ViolentImpactStopsWithExitThreeNamingStepAndParticles) {
   const fs::path dir = fresh_dir("violent");
   nlohmann::json scene = pair_scene();

@@ -545,6 +545,37 @@ TEST(SceneLoaderShear, ScaledParticleCountLimited) {
                                      "limit of 2000000"});
 }
 
+// Output caps (run_limits.hpp): each names its field and the allowed range.
+TEST(SceneLoaderShear, OutputVolumeLimited) {
+  Json doc = minimal_shear();  // 17,500 spheres, 25 % strain
+  doc["output"] = {{"every_strain", 2.5e-7}};
+  EXPECT_NO_THROW(load_scene_text(doc.dump()));  // 1e6 samples: just allowed
+  doc["output"]["every_strain"] = 2e-7;
+  EXPECT_EQ(line_at(errors_of(doc), "/output/every_strain"),
+            "/output/every_strain: 2e-07 gives 1.25e+06 series samples over the strain "
+            "travelled, 0.25 (loading.max_strain); at most 1e+06 are allowed, so every_strain "
+            ">= 2.5e-07");
+
+  doc = minimal_shear();
+  doc["output"]["snapshots_at_strain"] = Json::array();
+  for (int i = 0; i < 1001; ++i) doc["output"]["snapshots_at_strain"].push_back(0.0);
+  EXPECT_NE(line_at(errors_of(doc), "/output/snapshots_at_strain").find("1000"), std::string::npos);
+  // 1000 snapshots of 200,000 spheres: 34 GB.
+  doc["output"]["snapshots_at_strain"].erase(0);
+  doc["specimen"] = {{"fractions", {{{"radius_um", 100}, {"count", 200000}}}}};
+  EXPECT_EQ(line_at(errors_of(doc), "/output/snapshots_at_strain"),
+            "/output/snapshots_at_strain: 1000 snapshots of 200000 particles would take about "
+            "31.665 GiB, above the limit of 16 GiB per run");
+
+  doc = minimal_shear();
+  doc["output"]["final_state"] = true;
+  EXPECT_NO_THROW(load_scene_text(doc.dump()));
+  doc["specimen"] = {{"fractions", {{{"radius_um", 100}, {"count", 100001}}}}};
+  EXPECT_EQ(line_at(errors_of(doc), "/output/final_state"),
+            "/output/final_state: true for 100001 particles; summary.json lists at most 100000 "
+            "(use snapshots_at_strain for larger specimens)");
+}
+
 TEST(SceneLoaderShear, SpecimenFileResolvedAgainstSceneDirectory) {
   Json doc = minimal_shear();
   doc["specimen"] = {{"file", "specimens/dense.h5"}};

@@ -4,6 +4,7 @@
 //   dem-run SCENE.json --out DIR --prepare-only      (simple_shear: the specimen only)
 // Exit codes: 0 done, 2 invalid input, 3 numerical failure, 1 anything else.
 #include <omp.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -81,6 +82,9 @@ gransweep::RunProgress make_phase_progress(bool quiet) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Never group- or world-writable files (databases, run directories, HDF5), whatever
+  // umask the caller had; a stricter umask is kept.
+  ::umask(::umask(0) | 022);
   CLI::App app{"dem-run: run one DEM scene into a run directory"};
   std::string scene_path, out_dir;
   int threads = 0;

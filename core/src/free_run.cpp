@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "gransweep/errors.hpp"
+#include "gransweep/run_limits.hpp"
 #include "gransweep/summary.hpp"
 
 namespace gransweep {
@@ -65,7 +66,14 @@ nlohmann::json run_free_scene(const Scene& scene, const ProgressFn& progress) {
   const Particles probe = make_particles(scene);
   const TimeStep ts = resolve_time_step(scene, probe);
   // The last step may end a fraction of dt past the duration; never short of it.
-  const auto steps = static_cast<std::uint64_t>(std::ceil(scene.time.duration / ts.dt - 1e-9));
+  const double wanted = std::ceil(scene.time.duration / ts.dt - 1e-9);
+  if (wanted > kMaxRunSteps) {
+    throw InvalidInput({"/time/duration: " + format_number(scene.time.duration) + " s takes " +
+                        format_number(wanted) + " steps of dt " + format_number(ts.dt) +
+                        " s, above the limit of " + format_number(kMaxRunSteps) +
+                        " steps per run"});
+  }
+  const auto steps = static_cast<std::uint64_t>(wanted);
 
   System system = make_system(scene, ts.dt);
   const auto start = std::chrono::steady_clock::now();

@@ -33,6 +33,29 @@ static_assert(sizeof(SystemState) == sizeof(Box) + sizeof(Particles) +
                                          2 * sizeof(std::uint64_t),
               "update write_system_state / read_system_state");
 
+// HDF5 stamps every object header with creation and modification times by default; off,
+// the same data always gives the same file bytes (so a run's outputs can be checked
+// against the sha256 its summary records, and two runs compared with cmp).
+const H5::DSetCreatPropList& untimed_dataset() {
+  static const H5::DSetCreatPropList plist = [] {
+    H5::DSetCreatPropList p;
+    H5Pset_obj_track_times(p.getId(), false);
+    return p;
+  }();
+  return plist;
+}
+
+H5::Group create_group(const H5::Group& parent, const std::string& name) {
+  const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_obj_track_times(gcpl, false);
+  const hid_t id = H5Gcreate2(parent.getId(), name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
+  if (id < 0) throw H5::GroupIException("create_group", "cannot create group " + name);
+  H5::Group g(id);  // holds its own reference to id
+  H5Idec_ref(id);
+  return g;
+}
+
 // File and memory types per C++ type. The file types are fixed little-endian IEEE / two's
 // complement, so a file reads back the same bits on any machine.
 template <class T>
@@ -91,7 +114,7 @@ H5::DataSet write_array(const H5::Group& g, const std::string& name, const T* da
                         hsize_t cols = 0) {
   const hsize_t dims[2] = {rows, cols};
   H5::DataSpace space(cols == 0 ? 1 : 2, dims);
-  H5::DataSet ds = g.createDataSet(name, H5T<T>::file(), space);
+  H5::DataSet ds = g.createDataSet(name, H5T<T>::file(), space, untimed_dataset());
   if (rows > 0) ds.write(data, H5T<T>::mem());
   return ds;
 }
@@ -221,7 +244,7 @@ std::string read_attr_string(const H5::H5Object& o, const std::string& name) {
 
 void write_string_dataset(const H5::Group& g, const std::string& name, const std::string& s) {
   const H5::StrType t = utf8_string();
-  g.createDataSet(name, t, H5::DataSpace(H5S_SCALAR)).write(s, t);
+  g.createDataSet(name, t, H5::DataSpace(H5S_SCALAR), untimed_dataset()).write(s, t);
 }
 
 std::string read_string_dataset(const H5::Group& g, const std::string& name) {
@@ -348,33 +371,40 @@ H5::FileAccPropList file_access() {
   return fapl;
 }
 
-// Writes an HDF5 file atomically: fill(file) into path.tmp, close, sync, rename. Any
-// failure removes the temporary and throws naming `what` and path.
+// Writes an HDF5 file atomically: fill(file) builds it in memory (HDF5's core driver),
+// then its image goes to disk through write_file_atomically (temp file, fsync, rename).
+// HDF5 never writes the disk itself: a full disk or a size limit is then a plain system
+// error ("No space left on device"), never a half-closed HDF5 file (HDF5 1.10 crashes
+// when it closes a file whose flush failed). Any failure throws naming `what` and path.
 void write_h5_atomically(const std::string& path, const std::string& what,
                          const std::function<void(H5::H5File&)>& fill) {
   H5::Exception::dontPrint();
-  const std::string tmp = path + ".tmp";
+  std::string image;
   try {
-    H5::H5File f(tmp, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, file_access());
+    H5::FileAccPropList fapl;
+    H5Pset_fapl_core(fapl.getId(), 1 << 20, /*backing_store=*/false);
+    H5::H5File f(path + ".image", H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, fapl);
     fill(f);  // every object fill opened is closed when it returns
+    f.flush(H5F_SCOPE_GLOBAL);
+    const ssize_t size = H5Fget_file_image(f.getId(), nullptr, 0);
+    if (size < 0) throw H5::FileIException("H5Fget_file_image", "no file image");
+    image.resize(static_cast<std::size_t>(size));
+    if (H5Fget_file_image(f.getId(), image.data(), image.size()) != size) {
+      throw H5::FileIException("H5Fget_file_image", "short file image");
+    }
     f.close();
   } catch (const H5::Exception& e) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(what + " " + path + ": cannot write " + tmp + " (" + e.getDetailMsg() +
+    throw std::runtime_error(what + " " + path + ": cannot build the file (" + e.getDetailMsg() +
                              ")");
   } catch (const std::invalid_argument&) {
-    std::remove(tmp.c_str());
     throw;
   } catch (const std::exception& e) {
-    std::remove(tmp.c_str());
     throw std::runtime_error(what + " " + path + ": cannot write: " + e.what());
   }
-  sync_path(tmp, false);
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(what + " " + path + ": cannot rename " + tmp + ": " + ec.message());
+  try {
+    write_file_atomically(path, image);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(what + " " + path + ": " + e.what());
   }
   const fs::path parent = fs::path(path).parent_path();
   sync_path(parent.empty() ? "." : parent.string(), true);
@@ -411,7 +441,7 @@ void write_state_and_meta(const H5::Group& root, const std::string& kind, const 
                           const std::string& meta_text) {
   write_attr_string(root, "kind", kind);
   write_attr(root, "format_version", &kFormatVersion);
-  H5::Group sys = root.createGroup("system");
+  H5::Group sys = create_group(root, "system");
   write_system_state(sys, s);
   write_string_dataset(root, "meta", meta_text);
 }
@@ -447,12 +477,12 @@ void write_system_state(H5::Group& g, const SystemState& s) {
   write_attr(g, "neighbor_builds", &s.neighbor_builds);
   write_attr(g, "step", &s.step);
 
-  H5::Group box = g.createGroup("box");
+  H5::Group box = create_group(g, "box");
   write_array(box, "size", s.box.size.data(), 3);
   const std::uint8_t periodic[3] = {s.box.periodic[0], s.box.periodic[1], s.box.periodic[2]};
   write_array(box, "periodic", periodic, 3);
 
-  H5::Group pg = g.createGroup("particles");
+  H5::Group pg = create_group(g, "particles");
   write_vec3s(pg, "x", p.x);
   write_vec3s(pg, "v", p.v);
   write_vec3s(pg, "w", p.w);
@@ -486,7 +516,7 @@ void write_system_state(H5::Group& g, const SystemState& s) {
     fdn[k] = c.state.fdn_prev;
     touching[k] = c.state.touching ? 1 : 0;
   }
-  H5::Group cg = g.createGroup("contacts");
+  H5::Group cg = create_group(g, "contacts");
   write_vector(cg, "i", ci);
   write_vector(cg, "j", cj);
   write_vec3s(cg, "ft", ft);
@@ -499,7 +529,7 @@ void write_system_state(H5::Group& g, const SystemState& s) {
   write_vector(cg, "fdn_prev", fdn);
   write_vector(cg, "touching", touching);
 
-  H5::Group lg = g.createGroup("ledger");
+  H5::Group lg = create_group(g, "ledger");
   write_ledger(lg, s.ledger);
 }
 
@@ -588,7 +618,7 @@ void write_checkpoint(const std::string& path, const SystemState& s, const json&
   write_h5_atomically(path, "checkpoint", [&](H5::H5File& f) {
     const H5::Group root = f.openGroup("/");
     write_state_and_meta(root, "checkpoint", s, meta_text);
-    const H5::Group ag = root.createGroup("arrays");
+    const H5::Group ag = create_group(root, "arrays");
     for (const auto& [name, values] : arrays) write_vector(ag, name, values);
   });
 }

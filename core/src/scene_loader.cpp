@@ -15,12 +15,12 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 
 #include "gransweep/embedded_schemas.hpp"
 #include "gransweep/errors.hpp"
 #include "gransweep/json_schema.hpp"
+#include "gransweep/run_limits.hpp"
 #include "gransweep/scene.hpp"
 
 namespace gransweep {
@@ -41,9 +41,7 @@ constexpr std::size_t kMaxErrorLines = 50;
 }
 
 std::string num(double x, int digits = 6) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, digits);
-  return ec == std::errc() ? std::string(buf, end) : std::to_string(x);
+  return format_number(x, digits);
 }
 
 // nlohmann's message without its "[json.exception.parse_error.101] " tag.
@@ -67,12 +65,15 @@ Json parse(const std::string& text) {
   try {
     return Json::parse(text);
   } catch (const Json::parse_error& e) {
-    // "parse error at line 3, column 5: syntax error while parsing ..."
+    // "parse error at line 3, column 5: syntax error while parsing ...". Found with find,
+    // not std::regex: libstdc++'s regex recurses per character, and the message quotes the
+    // bad token, so a 4 kB token overflowed the stack (fuzz/regressions/scene_loader).
     const std::string what = untagged(e.what());
-    static const std::regex at(R"(at (line \d+, column \d+): (.*))");
-    std::smatch m;
-    if (std::regex_search(what, m, at))
-      fail({"/: invalid JSON at " + m[1].str() + ": " + m[2].str()});
+    const auto at = what.find("at line ");
+    const auto colon = at == std::string::npos ? at : what.find(": ", at);
+    if (colon != std::string::npos) {
+      fail({"/: invalid JSON " + what.substr(at, colon - at) + ": " + what.substr(colon + 2)});
+    }
     fail({"/: invalid JSON: " + what});
   } catch (const Json::exception& e) {
     // e.g. out_of_range.406 "number overflow parsing '1e400'", which has no position:
@@ -266,6 +267,34 @@ std::vector<std::string> check_free(const Scene& s) {
   return errors;
 }
 
+// The output caps of run_limits.hpp, for a shear scene of `particles` spheres that
+// travels `travelled` strain in all.
+void check_output_volume(const Scene& s, long long particles, double travelled, const char* what,
+                         std::vector<std::string>& errors) {
+  const double samples = travelled / s.output.every_strain;
+  if (samples > kMaxSeriesSamples) {
+    errors.push_back("/output/every_strain: " + num(s.output.every_strain) + " gives " +
+                     num(samples) + " series samples over the strain travelled, " + num(travelled) +
+                     " (" + what + "); at most " + num(kMaxSeriesSamples) +
+                     " are allowed, so every_strain >= " + num(travelled / kMaxSeriesSamples));
+  }
+  const double snapshot_bytes = static_cast<double>(s.output.snapshots_at_strain.size()) *
+                                static_cast<double>(particles) * kSnapshotBytesPerParticle;
+  if (snapshot_bytes > kMaxSnapshotBytes) {
+    errors.push_back(
+        "/output/snapshots_at_strain: " + std::to_string(s.output.snapshots_at_strain.size()) +
+        " snapshots of " + std::to_string(particles) + " particles would take about " +
+        num(snapshot_bytes / (1ull << 30)) + " GiB, above the limit of " +
+        num(kMaxSnapshotBytes / (1ull << 30)) + " GiB per run");
+  }
+  if (s.output.final_state && particles > kMaxFinalStateParticles) {
+    errors.push_back("/output/final_state: true for " + std::to_string(particles) +
+                     " particles; summary.json lists at most " +
+                     std::to_string(kMaxFinalStateParticles) +
+                     " (use snapshots_at_strain for larger specimens)");
+  }
+}
+
 // Largest number of particles a simple_shear specimen may have after scaling.
 constexpr long long kMaxShearParticles = 2000000;
 
@@ -316,6 +345,7 @@ std::vector<std::string> check_shear(const Scene& s) {
   const double travelled = monotonic ? l.max_strain : 4 * l.strain_amplitude * l.cycles;
   const char* what =
       monotonic ? "loading.max_strain" : "4 * loading.strain_amplitude * loading.cycles";
+  check_output_volume(s, total, travelled, what, errors);
   for (std::size_t i = 0; i < s.output.snapshots_at_strain.size(); ++i) {
     const double at = s.output.snapshots_at_strain[i];
     // Relative slack for round-off in 4 * amplitude * cycles, so that 1.2 stays allowed

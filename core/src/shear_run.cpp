@@ -12,6 +12,8 @@
 #include "gransweep/errors.hpp"
 #include "gransweep/free_run.hpp"
 #include "gransweep/h5_io.hpp"
+#include "gransweep/run_limits.hpp"
+#include "gransweep/run_outputs.hpp"
 #include "gransweep/shear_series.hpp"
 #include "gransweep/specimen.hpp"
 #include "gransweep/summary.hpp"
@@ -117,6 +119,13 @@ class ShearDriver {
     amplitude_ = L.strain_amplitude * d_.h0;
     total_travel_ = (L.mode == "cyclic" ? 4.0 * amplitude_ * L.cycles : L.max_strain * d_.h0);
     total_steps_ = std::ceil(total_travel_ / (L.shear_velocity * dt) - 1e-9);
+    if (total_steps_ > kMaxRunSteps) {
+      std::string error = "/loading/shear_velocity: ";
+      error += format_number(L.shear_velocity) + " m/s takes " + format_number(total_steps_) +
+               " steps of dt " + format_number(dt) + " s for the strain travelled; the limit is " +
+               format_number(kMaxRunSteps) + " steps per run";
+      throw InvalidInput({error});
+    }
     double dsum = 0;
     std::size_t nfree = 0;
     for (std::size_t p = 0; p < sys_.particles().size(); ++p) {
@@ -401,6 +410,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
           : 0.0;
   summary["provenance"] = provenance_json();
   if (scene.output.final_state) summary["final_particles"] = particle_state_json(sys->particles());
+  summary["outputs"] = output_manifest(dir);
   write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
   fs::remove(checkpoint_path);
   return summary;
@@ -424,7 +434,8 @@ nlohmann::json prepare_specimen_only(const Scene& scene, const std::string& dir,
                             {"specimen", prepared.info},
                             {"wall_seconds", wall},
                             {"threads", omp_get_max_threads()},
-                            {"provenance", provenance_json()}};
+                            {"provenance", provenance_json()},
+                            {"outputs", output_manifest(dir)}};
   write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
   return summary;
 }

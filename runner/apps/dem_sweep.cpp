@@ -10,7 +10,10 @@
 // database error). An invalid spec prints one line per error, each naming the JSON
 // pointer of the spec field at fault, and leaves the database untouched (not even
 // created).
+#include <sys/stat.h>
+
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -54,6 +57,33 @@ int submit(const std::string& spec_path, const std::string& db_path, bool rerun_
   return 0;
 }
 
+// The line of a job's error that says why it failed: the last "error:", "numerical
+// failure:" or "killed by" line of the worker's log tail, else its first line. Control
+// characters are shown as '?' (the log is the worker's output, not trusted text).
+std::string headline(const std::string& error) {
+  // "specimen job H failed" and, on the next lines, that job's own error.
+  if (error.rfind("specimen job ", 0) == 0 && error.find('\n') != std::string::npos) {
+    const std::size_t cut = error.find('\n');
+    return headline(error.substr(0, cut)) + ": " + headline(error.substr(cut + 1));
+  }
+  std::string pick, first;
+  std::size_t start = 0;
+  while (start <= error.size()) {
+    const std::size_t end = std::min(error.find('\n', start), error.size());
+    const std::string line = error.substr(start, end - start);
+    if (first.empty()) first = line;
+    for (const char* mark : {"error:", "numerical failure:", "killed by "}) {
+      if (line.rfind(mark, 0) == 0) pick = line;
+    }
+    start = end + 1;
+  }
+  std::string out = pick.empty() ? first : pick;
+  for (char& c : out) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
+  return out;
+}
+
 int status(const std::string& db_path) {
   CampaignDb db = CampaignDb::open(db_path, /*read_only=*/true);
   const auto campaigns = db.status();
@@ -68,7 +98,7 @@ int status(const std::string& db_path) {
     }
     std::cout << " (" << s.stale << " stale)\n";
     for (const FailedJob& f : s.failed) {
-      std::string line = f.error.substr(0, f.error.find('\n'));
+      const std::string line = headline(f.error);
       std::cout << "  failed " << f.hash.substr(0, 12) << ": "
                 << (f.has_exit_code ? "exit " + std::to_string(f.exit_code) : "no exit code")
                 << (line.empty() ? "" : ": " + line) << "\n";
@@ -80,6 +110,9 @@ int status(const std::string& db_path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Never group- or world-writable files (databases, run directories, HDF5), whatever
+  // umask the caller had; a stricter umask is kept.
+  ::umask(::umask(0) | 022);
   CLI::App app{"dem-sweep: sweep campaigns of dem-run jobs in an SQLite database"};
   app.require_subcommand(1);
 

@@ -481,6 +481,55 @@ TEST(DemSweepRun, CancelStopsTheCampaign) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+// A worker that ignores the cancel's SIGTERM and finishes: the job stays cancelled (the
+// user's decision), its result stays in the run directory, no results row appears.
+TEST(DemSweepRun, CancelledWorkerThatFinishesAnywayStaysCancelled) {
+  ScratchDir dir;
+  const fs::path db = dir / "c.db";
+  submit(write_spec(dir, "one", free_base(0.004), {{"/contact/mu_p", {0.3}}}), db, dir);
+  fs::create_directories(dir / "fake");
+  const fs::path fake = dir / "fake" / "dem-run";
+  write_file(fake, "#!/bin/sh\ntrap '' TERM\n\"" + std::string(DEM_RUN_PATH) + "\" \"$@\"\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  const pid_t runner =
+      spawn_dem_sweep(run_args(db, 1, {"--quiet", "--dem-run", fake.string()}), dir / "run.log");
+  Db d(db);
+  const auto deadline = Clock::now() + std::chrono::seconds(10);
+  while (d.scalar("SELECT count(*) FROM jobs WHERE state = 'running' AND pid > 0") < 1 &&
+         Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  auto r = dem_sweep("cancel --db " + quoted(db.string()) + " --campaign 1", dir.path());
+  EXPECT_EQ(r.out, "1 jobs cancelled\n");
+  EXPECT_EQ(wait_child(runner, 60), 0) << read_file(dir / "run.log");
+  EXPECT_EQ(d.text("SELECT state || ' ' || exit_code FROM jobs"), "cancelled 0");
+  EXPECT_NE(d.text("SELECT error FROM jobs").find("it finished; its result is kept"),
+            std::string::npos);
+  EXPECT_EQ(d.scalar("SELECT count(*) FROM results"), 0);
+  EXPECT_TRUE(fs::exists(runs_dir(db) / d.text("SELECT hash FROM jobs") / "summary.json"));
+}
+
+// A job hash that is not 64 hex digits (a database edited by hand) never becomes a path.
+TEST(DemSweepRun, InvalidJobHashInTheDatabaseIsNotUsedAsAPath) {
+  ScratchDir dir;
+  const fs::path db = dir / "c.db";
+  submit(write_spec(dir, "one", free_base(), {{"/contact/mu_p", {0.3}}}), db, dir);
+  {
+    Db d(db);  // a plain connection: foreign keys off
+    d.rows("UPDATE campaign_jobs SET job_hash = '../../escape'");
+    d.rows("UPDATE jobs SET hash = '../../escape'");
+  }
+  auto r = dem_sweep("run --db " + quoted(db.string()) + " --quiet", dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  Db d(db);
+  EXPECT_EQ(d.text("SELECT state FROM jobs"), "failed");
+  EXPECT_NE(d.text("SELECT error FROM jobs").find("invalid job hash \"../../escape\""),
+            std::string::npos)
+      << d.text("SELECT error FROM jobs");
+  EXPECT_FALSE(fs::exists(dir / "escape"));
+  EXPECT_FALSE(fs::exists(dir.path().parent_path() / "escape"));
+}
+
 // Exit 1 (or a signal) is retried up to 3 attempts in all; exit 0 without a readable
 // summary.json fails at once. A fake dem-run plays the worker.
 TEST(DemSweepRun, RetryPolicyAndUnreadableSummary) {

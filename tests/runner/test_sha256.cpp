@@ -2,10 +2,10 @@
 
 #include <string>
 
-#include "sha256.hpp"
+#include "gransweep/sha256.hpp"
 
-using gransweep::runner::Sha256;
-using gransweep::runner::sha256_hex;
+using gransweep::Sha256;
+using gransweep::sha256_hex;
 
 namespace {
 

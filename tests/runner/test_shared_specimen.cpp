@@ -114,8 +114,15 @@ TEST(SharedSpecimen, FailedSpecimenJobFailsItsRunJobs) {
   Db d(db);
   const std::string spec_hash = d.text("SELECT hash FROM jobs WHERE role = 'specimen'");
   EXPECT_EQ(d.text("SELECT state FROM jobs WHERE role = 'specimen'"), "failed");
+  // Their error carries the specimen job's, so status can say why.
   EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE role = 'run' AND state = 'failed' AND "
                      "attempts = 0 AND error = 'specimen job " +
-                     spec_hash + " failed'"),
+                     spec_hash +
+                     " failed' || char(10) || (SELECT error FROM jobs WHERE "
+                     "role = 'specimen')"),
             2);
+  r = dem_sweep("status --db " + quoted(db.string()), dir.path());
+  EXPECT_NE(r.out.find("specimen job " + spec_hash + " failed: error: /nonsense"),
+            std::string::npos)
+      << r.out;
 }

@@ -1,11 +1,19 @@
 // Exceptions that map onto dem-run's exit codes: InvalidInput -> 2, NumericalFailure -> 3.
 #pragma once
 
+#include <charconv>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace gransweep {
+
+// A number as error messages show it: shortest form, `digits` significant digits.
+inline std::string format_number(double x, int digits = 6) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, digits);
+  return ec == std::errc() ? std::string(buf, end) : std::to_string(x);
+}
 
 // Bad input: every entry is one line "<json pointer>: <what was expected>".
 class InvalidInput : public std::runtime_error {

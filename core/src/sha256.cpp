@@ -1,8 +1,8 @@
-#include "sha256.hpp"
+#include "gransweep/sha256.hpp"
 
 #include <cstring>
 
-namespace gransweep::runner {
+namespace gransweep {
 namespace {
 
 constexpr std::uint32_t kRound[64] = {
@@ -101,16 +101,20 @@ std::array<std::uint8_t, 32> Sha256::finish() {
   return out;
 }
 
-std::string sha256_hex(std::string_view data) {
-  Sha256 sha;
-  sha.update(data);
+std::string hex_digest(const std::array<std::uint8_t, 32>& digest) {
   static const char* const digits = "0123456789abcdef";
   std::string hex;
-  for (std::uint8_t byte : sha.finish()) {
+  for (std::uint8_t byte : digest) {
     hex += digits[byte >> 4];
     hex += digits[byte & 15];
   }
   return hex;
 }
 
-}  // namespace gransweep::runner
+std::string sha256_hex(std::string_view data) {
+  Sha256 sha;
+  sha.update(data);
+  return hex_digest(sha.finish());
+}
+
+}  // namespace gransweep

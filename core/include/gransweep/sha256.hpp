@@ -1,4 +1,5 @@
-// SHA-256 (FIPS 180-4), for job and spec identities. Small and dependency-free.
+// SHA-256 (FIPS 180-4), for job and spec identities and the checksums of a run's output
+// files. Small and dependency-free.
 #pragma once
 
 #include <array>
@@ -6,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-namespace gransweep::runner {
+namespace gransweep {
 
 class Sha256 {
  public:
@@ -23,7 +24,10 @@ class Sha256 {
   std::uint64_t length_ = 0;  // bytes so far
 };
 
+// Lower-case hex of a digest (64 characters).
+std::string hex_digest(const std::array<std::uint8_t, 32>& digest);
+
 // Lower-case hex digest of data (64 characters).
 std::string sha256_hex(std::string_view data);
 
-}  // namespace gransweep::runner
+}  // namespace gransweep

@@ -1,0 +1,21 @@
+// Resource caps of one run: values far beyond any study, so that a typo in a scene (a
+// shear velocity 1e6 times too small, a sampling interval of 1e-9) is an error naming
+// the field instead of a run that never ends or fills the disk.
+#pragma once
+
+#include <cstdint>
+
+namespace gransweep {
+
+// Time steps of one run (the paper's cyclic run takes 7e6; 1e10 is days at full speed).
+constexpr double kMaxRunSteps = 1e10;
+// Samples of a shear run's series (series.h5 holds ~60 columns of doubles per sample).
+constexpr double kMaxSeriesSamples = 1e6;
+// Bytes of all snapshot files of one run, estimated as snapshots x particles x
+// kSnapshotBytesPerParticle (measured: 165 B for the paper's 17,500-sphere snapshots).
+constexpr double kMaxSnapshotBytes = 16.0 * (1ull << 30);
+constexpr double kSnapshotBytesPerParticle = 170;
+// Particles whose final state summary.json may list (about 250 bytes of JSON each).
+constexpr long long kMaxFinalStateParticles = 100000;
+
+}  // namespace gransweep
