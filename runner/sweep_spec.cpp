@@ -2,6 +2,7 @@
 // tuple, then the repeat index (fastest).
 #include "sweep_spec.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -156,11 +157,24 @@ Json parse_spec(const std::string& text) {
   }
 }
 
+// Largest spec or base scene file read (a free scene of 2e6 particles is ~200 MB).
+constexpr std::uintmax_t kMaxInputFileBytes = 256ull << 20;
+
 std::string read_file(const fs::path& path, const std::string& at, const char* what) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     throw InvalidInput(
         {at + ": cannot read " + what + " \"" + path.string() + "\": it is a directory"});
+  }
+  // Not /dev/zero, a FIFO or a 10 GB file: specs and scenes are small regular files.
+  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec)) {
+    throw InvalidInput(
+        {at + ": cannot read " + what + " \"" + path.string() + "\": not a regular file"});
+  }
+  if (const auto bytes = fs::file_size(path, ec); !ec && bytes > kMaxInputFileBytes) {
+    throw InvalidInput({at + ": " + what + " \"" + path.string() + "\" is " +
+                        std::to_string(bytes) + " bytes, above the limit of " +
+                        std::to_string(kMaxInputFileBytes)});
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -186,9 +200,29 @@ struct Base {
 Base load_base(const Json& spec, const fs::path& spec_dir) {
   const Json& base = spec.at("base");
   if (base.is_object()) return {base, spec_dir.string()};
-  fs::path path = base.get<std::string>();
-  if (path.is_relative()) path = spec_dir / path;
-  path = path.lexically_normal();
+  // A base file lives beside its spec (every spec here uses "scenes/..."): a spec cannot
+  // make dem-sweep read files elsewhere. Scene fields such as specimen.file may point
+  // anywhere; they are inputs the user names on purpose.
+  const fs::path given = base.get<std::string>();
+  const bool climbs =
+      std::any_of(given.begin(), given.end(), [](const fs::path& part) { return part == ".."; });
+  if (given.is_absolute() || climbs || given.empty()) {
+    throw InvalidInput({"/base: \"" + given.string() +
+                        "\" must be a relative path inside the spec's directory (no leading "
+                        "'/', no '..'), or an inline scene object"});
+  }
+  fs::path path = (spec_dir / given).lexically_normal();
+  std::error_code ec;
+  const fs::path real = fs::weakly_canonical(path, ec),
+                 real_dir = fs::weakly_canonical(spec_dir, ec);
+  const auto [dir_end, unused] =
+      std::mismatch(real_dir.begin(), real_dir.end(), real.begin(), real.end());
+  if (!ec && dir_end != real_dir.end()) {
+    throw InvalidInput({"/base: \"" + given.string() +
+                        "\" leads outside the spec's directory "
+                        "(through a symlink, to " +
+                        real.string() + ")"});
+  }
   const std::string text = read_file(path, "/base", "base scene file");
   try {
     Json scene = Json::parse(text);

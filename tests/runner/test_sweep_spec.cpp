@@ -253,6 +253,37 @@ TEST(SweepErrors, BaseFileRelativeToTheSpec) {
   }
 }
 
+// A base file stays inside the spec's directory: no absolute path, no '..', no symlink
+// out; nor a device or FIFO.
+TEST(SweepErrors, BaseFileMustStayInsideTheSpecDirectory) {
+  runner_test::ScratchDir dir;
+  std::filesystem::create_directories(dir / "specs");
+  runner_test::write_file(dir / "outside.json", kBase);
+  auto first_error = [&](const std::string& base) {
+    runner_test::write_file(dir / "specs" / "spec.json",
+                            R"({"name":"f","base":")" + base + R"("})");
+    try {
+      load_sweep_file((dir / "specs" / "spec.json").string());
+    } catch (const InvalidInput& e) {
+      return e.errors().at(0);
+    }
+    return std::string("accepted");
+  };
+  const std::string rule =
+      " must be a relative path inside the spec's directory (no leading '/', no '..'), or an "
+      "inline scene object";
+  EXPECT_EQ(first_error("../outside.json"), "/base: \"../outside.json\"" + rule);
+  const std::string abs = (dir / "outside.json").string();
+  EXPECT_EQ(first_error(abs), "/base: \"" + abs + "\"" + rule);
+  std::filesystem::create_symlink(dir / "outside.json", dir / "specs" / "link.json");
+  EXPECT_EQ(first_error("link.json").rfind("/base: \"link.json\" leads outside the spec's "
+                                           "directory (through a symlink",
+                                           0),
+            0u);
+  std::filesystem::create_symlink("/dev/zero", dir / "specs" / "zero.json");
+  EXPECT_NE(first_error("zero.json"), "accepted");
+}
+
 TEST(SceneIdentity, KeyOrderNumberFormatAndDefaultsDoNotMatter) {
   const std::string a =
       R"({"kind":"simple_shear","specimen":{"scale":0.03},"contact":{"mu_p":0.40}})";
