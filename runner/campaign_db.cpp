@@ -152,7 +152,7 @@ CampaignDb CampaignDb::open(const std::string& path, bool read_only) {
                   "; this dem-sweep knows version " + std::to_string(kSchemaVersion));
   }
   if (read_only) {
-    if (version != kSchemaVersion) throw DbError("\"" + path + "\" is not a campaign database");
+    if (version < 1) throw DbError("\"" + path + "\" is not a campaign database");
     return out;
   }
   if (version == 0) {
@@ -171,6 +171,13 @@ CampaignDb CampaignDb::open(const std::string& path, bool read_only) {
   // summary.json is fsynced before the worker exits). FULL would fsync every commit.
   out.exec("PRAGMA synchronous = NORMAL");
   if (version == 0) out.init_schema();
+  if (version == 1) {  // schema 2 added the Slurm executor's job ids
+    Transaction t(out);
+    if (scalar(db, "PRAGMA user_version") == 1) {
+      out.exec("ALTER TABLE jobs ADD COLUMN slurm_job TEXT; PRAGMA user_version = 2");
+    }
+    t.commit();
+  }
   return out;
 }
 

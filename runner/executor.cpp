@@ -30,6 +30,8 @@
 #include "campaign_db.hpp"
 #include "gransweep/summary.hpp"
 #include "ingest.hpp"
+#include "job_queue.hpp"
+#include "run_dir.hpp"
 #include "runner_lock.hpp"
 
 #ifndef GRANSWEEP_DEM_RUN_PATH
@@ -46,17 +48,6 @@ volatile std::sig_atomic_t g_stop_signal = 0;
 
 extern "C" void on_stop_signal(int sig) {
   g_stop_signal = sig;
-}
-
-// Jobs of the runner's scope: one campaign (?1 > 0) or all; a campaign's jobs include the
-// shared specimen jobs its run jobs depend on.
-const char* const kScope =
-    "(?1 = 0 OR hash IN (SELECT job_hash FROM campaign_jobs WHERE campaign_id = ?1) OR "
-    "hash IN (SELECT d.depends_on FROM jobs d JOIN campaign_jobs c ON c.job_hash = d.hash "
-    "WHERE c.campaign_id = ?1))";
-
-std::string sql(const std::string& head, const std::string& tail = "") {
-  return head + kScope + tail;
 }
 
 bool is_executable(const fs::path& p) {
@@ -104,12 +95,6 @@ bool is_worker_of(long pid, const std::string& run_dir) {
   return false;
 }
 
-bool is_job_hash(const std::string& h) {
-  return h.size() == 64 && std::all_of(h.begin(), h.end(), [](char c) {
-           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
-         });
-}
-
 // Sleeps up to `timeout`, or until a worker exits (SIGCHLD, blocked by run_local so it
 // is taken here) or a stop signal arrives: a finished job's successor starts at once.
 void wait_for_child_or(std::chrono::milliseconds timeout) {
@@ -118,62 +103,6 @@ void wait_for_child_or(std::chrono::milliseconds timeout) {
   sigaddset(&child, SIGCHLD);
   const timespec ts{0, static_cast<long>(timeout.count()) * 1000000L};
   ::sigtimedwait(&child, nullptr, &ts);
-}
-
-// "killed by SIGXFSZ (File size limit exceeded)": the first line of a killed job's error.
-std::string killed_by(int sig) {
-  const char* abbrev = ::sigabbrev_np(sig);
-  const char* what = ::strsignal(sig);
-  return std::string("killed by ") +
-         (abbrev ? std::string("SIG") + abbrev : "signal " + std::to_string(sig)) +
-         (what ? std::string(" (") + what + ")" : std::string());
-}
-
-// Leftovers of an attempt that was killed: the temporary files of its atomic writes
-// (name.tmp, name.tmp.PID). Only called while no worker of the job runs.
-void remove_partial_files(const fs::path& run_dir) {
-  static const std::regex partial(R"(.*\.tmp(\.[0-9]+)?)");
-  std::error_code ec;
-  for (fs::directory_iterator it(run_dir, ec), end; !ec && it != end; it.increment(ec)) {
-    if (std::regex_match(it->path().filename().string(), partial)) fs::remove(it->path(), ec);
-  }
-}
-
-// The last `lines` lines of worker.log written by the latest attempt (after its header).
-std::string log_tail(const fs::path& log, std::size_t lines = 20) {
-  std::ifstream in(log, std::ios::binary);
-  std::deque<std::string> tail;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("=== dem-sweep: attempt", 0) == 0) {
-      tail.clear();
-      continue;
-    }
-    tail.push_back(line);
-    if (tail.size() > lines) tail.pop_front();
-  }
-  std::string out;
-  for (const auto& l : tail) out += (out.empty() ? "" : "\n") + l;
-  return out;
-}
-
-// The scene a worker runs: the job's scene, and for shear scenes a checkpoint at least
-// every minute unless the scene asks for another cadence than the default (10 min). A
-// specimen job's scene is run as it is; a run job with a specimen job gets that job's
-// specimen.h5 as its specimen.file (specimen_file, absolute).
-std::string run_scene_text(const std::string& scene_json, bool specimen_job,
-                           const std::string& specimen_file) {
-  nlohmann::json scene = nlohmann::json::parse(scene_json);
-  if (!specimen_file.empty()) scene["specimen"]["file"] = specimen_file;
-  if (!specimen_job && scene.value("kind", "") == "simple_shear") {
-    nlohmann::json& out = scene["output"];
-    if (!out.is_object()) out = nlohmann::json::object();
-    if (!out.contains("checkpoint_every_minutes") || out["checkpoint_every_minutes"] == 10 ||
-        out["checkpoint_every_minutes"] == 10.0) {
-      out["checkpoint_every_minutes"] = 1;
-    }
-  }
-  return scene.dump(2) + "\n";
 }
 
 struct Worker {
@@ -264,16 +193,17 @@ class Runner {
       }
     }
     Transaction t(db_);
+    // Jobs in Slurm's hands (slurm_job set) stay running: the Slurm executor adopts them.
     db_.exec(
         "UPDATE jobs SET state = 'pending', attempts = max(attempts - 1, 0), pid = NULL "
-        "WHERE state = 'running'");
+        "WHERE state = 'running' AND slurm_job IS NULL");
     t.commit();
   }
 
   std::map<std::string, long long> counts() {
     std::map<std::string, long long> out;
     Statement s(db_.handle(),
-                sql("SELECT state, count(*) FROM jobs WHERE ", " GROUP BY state").c_str());
+                in_scope("SELECT state, count(*) FROM jobs WHERE ", " GROUP BY state").c_str());
     s.bind(1, o_.campaign);
     while (s.step()) out[s.column_text(0)] = s.column_int(1);
     return out;
@@ -315,55 +245,9 @@ class Runner {
   // A run job is claimable once its specimen job (if any) is done; specimen jobs come
   // first. Pending run jobs whose specimen job failed fail too (cancelled: are cancelled).
   std::size_t claim_and_start(int n) {
-    struct Claimed {
-      std::string hash, scene;
-      long long attempts;
-      bool specimen_job;
-      std::string depends_on;
-    };
-    std::vector<Claimed> claimed;
-    {
-      Transaction t(db_);
-      for (const char* dep_state : {"failed", "cancelled"}) {
-        Statement u(
-            db_.handle(),
-            sql("UPDATE jobs SET state = ?2, exit_code = NULL, "
-                "error = 'specimen job ' || depends_on || ' ' || ?2 || coalesce(char(10) || "
-                "(SELECT s.error FROM jobs s WHERE s.hash = "
-                "jobs.depends_on), ''), "
-                "finished = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') "
-                "WHERE state = 'pending' AND depends_on IN "
-                "(SELECT hash FROM jobs WHERE state = ?2) AND ")
-                .c_str());
-        u.bind(1, o_.campaign).bind(2, std::string(dep_state));
-        u.run();
-      }
-      {
-        Statement s(db_.handle(),
-                    sql("SELECT hash, scene_json, attempts, role, depends_on FROM jobs "
-                        "WHERE state = 'pending' AND (depends_on IS NULL OR depends_on IN "
-                        "(SELECT hash FROM jobs WHERE state = 'done')) AND ",
-                        " ORDER BY role = 'specimen' DESC, rowid LIMIT ?2")
-                        .c_str());
-        s.bind(1, o_.campaign).bind(2, static_cast<long long>(n));
-        while (s.step()) {
-          claimed.push_back({s.column_text(0), s.column_text(1), s.column_int(2),
-                             s.column_text(3) == "specimen", s.column_text(4)});
-        }
-      }
-      Statement u(db_.handle(),
-                  "UPDATE jobs SET state = 'running', attempts = attempts + 1, pid = NULL, "
-                  "host = ?, started = strftime('%Y-%m-%dT%H:%M:%SZ', 'now'), finished = NULL, "
-                  "run_dir = ? WHERE hash = ?");
-      for (const Claimed& c : claimed) {
-        u.bind(1, host_).bind(2, (runs_root_ / c.hash).string()).bind(3, c.hash);
-        u.run();
-      }
-      t.commit();
-    }
     std::size_t started = 0;
-    for (const Claimed& c : claimed) {
-      if (start(c.hash, c.scene, c.attempts + 1, c.specimen_job, c.depends_on)) ++started;
+    for (const ClaimedJob& c : claim_jobs(db_, o_.campaign, n, host_, runs_root_)) {
+      if (start(c.hash, c.scene_json, c.attempt, c.specimen_job, c.depends_on)) ++started;
     }
     return started;
   }
@@ -494,29 +378,9 @@ class Runner {
     return true;
   }
 
-  // Sets a running job's state (never touches a job no longer 'running').
   void mark(const std::string& hash, const std::string& state, std::optional<long long> exit_code,
             const std::string& error, bool undo_claim = false) {
-    Statement u(db_.handle(),
-                "UPDATE jobs SET state = ?, exit_code = ?, error = ?, "
-                "finished = CASE WHEN ? = 'pending' THEN NULL ELSE "
-                "strftime('%Y-%m-%dT%H:%M:%SZ', 'now') END, "
-                "attempts = CASE WHEN ? THEN max(attempts - 1, 0) ELSE attempts END "
-                "WHERE hash = ? AND state = 'running'");
-    u.bind(1, state);
-    if (exit_code) {
-      u.bind(2, *exit_code);
-    } else {
-      u.bind_null(2);
-    }
-    u.bind(3, error).bind(4, state).bind(5, static_cast<long long>(undo_claim)).bind(6, hash);
-    u.run();
-  }
-
-  long long attempts(const std::string& hash) {
-    Statement s(db_.handle(), "SELECT attempts FROM jobs WHERE hash = ?");
-    s.bind(1, hash);
-    return s.step() ? s.column_int(0) : 0;
+    mark_job(db_, hash, state, exit_code, error, undo_claim);
   }
 
   // Reaps finished workers; true if any.
@@ -573,9 +437,7 @@ class Runner {
     // A failed resume may be the checkpoint's fault: the next attempt starts afresh.
     std::error_code ec;
     if (w.resumed) fs::remove(w.run_dir / "checkpoint.h5", ec);
-    const bool deterministic = exited && (code == 2 || code == 3);
-    const bool retry = !deterministic && attempts(w.hash) < kMaxAttempts;
-    mark(w.hash, retry ? "pending" : "failed", code, tail);
+    mark(w.hash, state_after_failure(code, job_attempts(db_, w.hash)), code, tail);
     ++finished_here_;
   }
 
@@ -671,47 +533,62 @@ bool campaign_exists(CampaignDb& db, long long campaign) {
   return s.step();
 }
 
-int run_local(const RunOptions& options) {
-  const std::string dem_run = find_dem_run(options.dem_run);
+std::optional<CampaignDb> open_for_runner(const RunOptions& options, RunnerLock& lock,
+                                          int* exit_code) {
   std::error_code ec;
+  *exit_code = 2;
   if (!fs::exists(options.db_path, ec)) {
     std::cerr << "error: no database at \"" << options.db_path << "\"\n";
-    return 2;
+    return std::nullopt;
   }
-  RunnerLock lock;
   long holder = 0;
   if (!lock.acquire(options.db_path, &holder)) {
     std::cerr << "dem-sweep: another runner (pid " << holder << ") is using " << options.db_path
               << "; stop it or wait\n";
-    return 1;
+    *exit_code = 1;
+    return std::nullopt;
   }
   CampaignDb db = CampaignDb::open(options.db_path);
   if (options.campaign != 0 && !campaign_exists(db, options.campaign)) {
     std::cerr << "error: --campaign " << options.campaign << ": no such campaign in "
               << options.db_path << "\n";
-    return 2;
+    return std::nullopt;
   }
-  g_stop_signal = 0;
+  *exit_code = 0;
+  return db;
+}
+
+void on_stop_signals(void (*handler)(int)) {
   struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
+  sa.sa_handler = handler;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = 0;  // no SA_RESTART: sleeps end early
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
+}
+
+int run_local(const RunOptions& options) {
+  const std::string dem_run = find_dem_run(options.dem_run);
+  RunnerLock lock;
+  int code = 0;
+  std::optional<CampaignDb> db = open_for_runner(options, lock, &code);
+  if (!db) return code;
+  g_stop_signal = 0;
+  on_stop_signals(on_stop_signal);
   sigset_t child;  // taken synchronously by wait_for_child_or
   sigemptyset(&child);
   sigaddset(&child, SIGCHLD);
   ::sigprocmask(SIG_BLOCK, &child, nullptr);
-  Runner runner(options, dem_run, db);
+  Runner runner(options, dem_run, *db);
   return runner.run();
 }
 
 std::size_t requeue_failed(CampaignDb& db, long long campaign) {
   Transaction t(db);
-  Statement u(db.handle(), sql("UPDATE jobs SET state = 'pending', attempts = 0, "
-                               "error = NULL, exit_code = NULL "
-                               "WHERE state = 'failed' AND ")
+  Statement u(db.handle(), in_scope("UPDATE jobs SET state = 'pending', attempts = 0, "
+                                    "error = NULL, exit_code = NULL "
+                                    "WHERE state = 'failed' AND ")
                                .c_str());
   u.bind(1, campaign);
   u.run();
@@ -722,8 +599,8 @@ std::size_t requeue_failed(CampaignDb& db, long long campaign) {
 
 std::size_t cancel_campaign(CampaignDb& db, long long campaign) {
   Transaction t(db);
-  Statement u(db.handle(), sql("UPDATE jobs SET state = 'cancelled' "
-                               "WHERE state IN ('pending', 'running') AND role = 'run' AND ")
+  Statement u(db.handle(), in_scope("UPDATE jobs SET state = 'cancelled' "
+                                    "WHERE state IN ('pending', 'running') AND role = 'run' AND ")
                                .c_str());
   u.bind(1, campaign);
   u.run();

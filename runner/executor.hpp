@@ -20,11 +20,13 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 
-namespace gransweep::runner {
+#include "campaign_db.hpp"
+#include "runner_lock.hpp"
 
-class CampaignDb;
+namespace gransweep::runner {
 
 constexpr int kMaxAttempts = 3;
 
@@ -47,6 +49,16 @@ std::string find_dem_run(const std::string& explicit_path);
 // or SIGTERM, 1 when another runner holds the database (or another error), 2 for an
 // unknown campaign.
 int run_local(const RunOptions& options);
+
+// What both executors start with: the database exists, this process holds its runner
+// lock (kept in `lock`), and the --campaign exists. The open database, or nullopt with
+// the message printed and *exit_code set (1: another runner; 2: no database/campaign).
+std::optional<CampaignDb> open_for_runner(const RunOptions& options, RunnerLock& lock,
+                                          int* exit_code);
+
+// SIGINT and SIGTERM call handler (without SA_RESTART, so sleeps end early); SIGPIPE is
+// ignored.
+void on_stop_signals(void (*handler)(int));
 
 // dem-sweep retry: failed jobs (of one campaign, or all with 0) back to pending with
 // attempts 0. Returns how many.

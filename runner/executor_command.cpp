@@ -7,6 +7,7 @@
 
 #include "campaign_db.hpp"
 #include "executor.hpp"
+#include "slurm_executor.hpp"
 
 namespace {
 
@@ -34,12 +35,33 @@ void add_run_commands(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   run->add_option("--workers", opts->workers, "parallel workers (default: the number of cores)")
       ->check(CLI::Range(1, 4096));
-  run->add_option("--executor", *executor, "where workers run")->check(CLI::IsMember({"local"}));
+  run->add_option("--executor", *executor,
+                  "where workers run: local (this machine) or slurm (job arrays)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  auto slurm = std::make_shared<SlurmOptions>();
+  run->add_option("--partition", slurm->partition, "slurm: the partition (default: the cluster's)");
+  run->add_option("--slurm-opt", slurm->sbatch_opts,
+                  "slurm: an extra sbatch option, e.g. --slurm-opt=--time=02:00:00 (repeatable)")
+      ->allow_extra_args(false);
+  run->add_option("--array-throttle", slurm->throttle,
+                  "slurm: at most K tasks of an array at once (sbatch --array=...%K)")
+      ->check(CLI::Range(1, 1000000));
+  run->add_option("--max-array-size", slurm->max_array,
+                  "slurm: tasks per array (default: the cluster's MaxArraySize)")
+      ->check(CLI::Range(1, 10000000));
+  run->add_option("--runs-dir", slurm->runs_dir,
+                  "slurm: the run directories, on a filesystem the nodes share (default: "
+                  "<db>.runs)");
+  run->add_option("--poll", slurm->poll_seconds, "slurm: seconds between squeue polls (default 2)")
+      ->check(CLI::Range(0.1, 3600.0));
   run->add_flag("--follow", opts->follow,
                 "stay up and run jobs submitted meanwhile, until SIGINT or SIGTERM");
   run->add_option("--dem-run", opts->dem_run, "the dem-run executable (default: found)");
   run->add_flag("--quiet", opts->quiet, "no progress line");
-  run->callback([opts] { std::exit(guarded([&] { return run_local(*opts); })); });
+  run->callback([opts, executor, slurm] {
+    std::exit(guarded(
+        [&] { return *executor == "slurm" ? run_slurm(*opts, *slurm) : run_local(*opts); }));
+  });
 
   auto db_path = std::make_shared<std::string>();
   auto campaign = std::make_shared<long long>(0);
@@ -72,7 +94,13 @@ void add_run_commands(CLI::App& app) {
         std::cerr << "error: --campaign " << *campaign << ": no such campaign\n";
         return 2;
       }
+      const auto in_slurm = slurm_ids_of_running(db, *campaign);
       std::cout << cancel_campaign(db, *campaign) << " jobs cancelled\n";
+      if (const std::string error = slurm_cancel(in_slurm); !error.empty()) {
+        std::cerr << "error: " << error << "\n";
+        return 1;
+      }
+      if (!in_slurm.empty()) std::cout << in_slurm.size() << " Slurm tasks scancelled\n";
       return 0;
     }));
   });

@@ -1,4 +1,5 @@
--- gransweep campaign database, schema version 1 (PRAGMA user_version = 1).
+-- gransweep campaign database, schema version 2 (PRAGMA user_version = 2; version 1
+-- databases are upgraded in place by adding jobs.slurm_job).
 -- Created by dem-sweep on first use; WAL mode, busy timeout 5 s. Only dem-sweep commands
 -- write it, each in a short BEGIN IMMEDIATE ... COMMIT transaction.
 
@@ -32,7 +33,9 @@ CREATE TABLE jobs (
   run_dir      TEXT,
   error        TEXT,                  -- last lines of a failed attempt's stderr
   exit_code    INTEGER,
-  code_version TEXT                   -- git describe of the dem-run that produced the result
+  code_version TEXT,                  -- git describe of the dem-run that produced the result
+  slurm_job    TEXT                   -- Slurm executor: "<array job id>_<task>" of the current
+                                      -- attempt, or "submitting:<tag>_<task>" until sbatch answers
 );
 
 -- Which jobs a campaign contains, and the swept values that made each one
@@ -111,4 +114,4 @@ CREATE INDEX jobs_by_state ON jobs(state);
 CREATE INDEX jobs_by_dependency ON jobs(depends_on);
 CREATE INDEX campaign_jobs_by_job ON campaign_jobs(job_hash);
 
-PRAGMA user_version = 1;
+PRAGMA user_version = 2;

@@ -16,12 +16,15 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <map>
+#include <set>
 
 #include "campaign_db.hpp"
 #include "executor_command.hpp"
 #include "gransweep/errors.hpp"
 #include "query_command.hpp"
 #include "results_view.hpp"
+#include "slurm_executor.hpp"
 #include "sweep_spec.hpp"
 
 namespace {
@@ -84,9 +87,32 @@ std::string headline(const std::string& error) {
   return out;
 }
 
+// "Slurm: 3 RUNNING, 5 PENDING" for the jobs in Slurm's hands, as squeue says now.
+void print_slurm_states(CampaignDb& db) {
+  const auto ids = slurm_ids_of_running(db, 0);
+  if (ids.empty()) return;
+  std::set<std::string> arrays;
+  for (const auto& id : ids) arrays.insert(id.substr(0, id.find('_')));
+  const SlurmStates states = slurm_states({arrays.begin(), arrays.end()});
+  std::map<std::string, std::string> state_of(states.states.begin(), states.states.end());
+  std::map<std::string, int> counts;
+  for (const auto& id : ids) {
+    const auto it = state_of.find(id);
+    ++counts[!states.ok ? "unknown (squeue failed)" : it == state_of.end() ? "gone" : it->second];
+  }
+  std::cout << "Slurm: " << ids.size() << " tasks:";
+  bool first = true;
+  for (const auto& [state, n] : counts) {
+    std::cout << (first ? " " : ", ") << n << " " << state;
+    first = false;
+  }
+  std::cout << "\n";
+}
+
 int status(const std::string& db_path) {
   CampaignDb db = CampaignDb::open(db_path, /*read_only=*/true);
   const auto campaigns = db.status();
+  print_slurm_states(db);
   if (campaigns.empty()) std::cout << "no campaigns\n";
   for (const CampaignStatus& s : campaigns) {
     std::cout << "campaign " << s.id << " \"" << s.name << "\" (" << s.created << "): " << s.jobs

@@ -88,13 +88,39 @@ TEST(DemSweepSubmit, SubmitTwiceAddsNoDuplicateJobs) {
   EXPECT_EQ(db.scalar("SELECT count(*) FROM campaigns"), 1);
   EXPECT_EQ(db.scalar("SELECT count(*) FROM campaign_jobs"), 6);
   EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE role = 'run' AND state = 'pending'"), 6);
-  EXPECT_EQ(db.scalar("PRAGMA user_version"), 1);
+  EXPECT_EQ(db.scalar("PRAGMA user_version"), 2);
   EXPECT_EQ(db.text("PRAGMA journal_mode"), "wal");
   EXPECT_EQ(db.text("PRAGMA integrity_check"), "ok");
   // Each job's hash is the SHA-256 of its stored scene, and the campaign keeps the spec.
   EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE role = 'run' AND length(hash) = 64"), 6);
   EXPECT_EQ(db.text("SELECT name FROM campaigns"), "grid");
   EXPECT_EQ(db.text("SELECT code_version FROM campaigns"), gransweep::runner::code_version());
+}
+
+// A schema-1 database (before the Slurm executor) is read as it is and upgraded in place
+// by the first command that writes it.
+TEST(DemSweepSubmit, SchemaOneDatabaseIsUpgraded) {
+  ScratchDir dir;
+  write_file(dir / "grid.json", spec("grid", R"(,"grid":{"/contact/mu_p":[0.1,0.4]})"));
+  const std::string db_arg = " --db " + quoted((dir / "c.db").string());
+  ASSERT_EQ(
+      dem_sweep("submit " + quoted((dir / "grid.json").string()) + db_arg, dir.path()).exit_code,
+      0);
+  {
+    Db db(dir / "c.db");
+    db.exec("ALTER TABLE jobs DROP COLUMN slurm_job");
+    db.exec("PRAGMA user_version = 1");
+  }
+  auto r = dem_sweep("status" + db_arg, dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 jobs: 2 pending"), std::string::npos) << r.out;
+  r = dem_sweep("retry" + db_arg, dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  Db db(dir / "c.db");
+  EXPECT_EQ(db.scalar("PRAGMA user_version"), 2);
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM pragma_table_info('jobs') WHERE name = 'slurm_job'"),
+            1);
+  EXPECT_EQ(db.text("PRAGMA integrity_check"), "ok");
 }
 
 TEST(DemSweepSubmit, OverlappingSpecReusesDoneJobs) {

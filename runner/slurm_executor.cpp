@@ -1,0 +1,470 @@
+#include "slurm_executor.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "campaign_db.hpp"
+#include "command.hpp"
+#include "gransweep/summary.hpp"
+#include "ingest.hpp"
+#include "job_queue.hpp"
+#include "run_dir.hpp"
+#include "runner_lock.hpp"
+
+namespace gransweep::runner {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+volatile std::sig_atomic_t g_slurm_stop = 0;
+
+extern "C" void on_slurm_stop(int sig) {
+  g_slurm_stop = sig;
+}
+
+constexpr const char* kHost = "slurm";
+constexpr const char* kExitFile = "slurm-exit";
+constexpr const char* kSubmitting = "submitting:";
+
+// The array script: task i runs line i+1 of the task file ("run|prepare|resume DIR"),
+// appends its output to DIR/worker.log, and leaves dem-run's exit status in
+// DIR/slurm-exit (written atomically) for the runner. Only paths the runner made reach
+// it, as arguments, never as shell text.
+const char* const kArrayScript = R"(#!/bin/bash
+# gransweep Slurm array task (written by dem-sweep run --executor slurm).
+# usage: sbatch --array=0-N gransweep-task.sh TASK_FILE DEM_RUN
+set -u
+tasks="$1"; dem_run="$2"
+line=$(sed -n "$((SLURM_ARRAY_TASK_ID + 1))p" "$tasks")
+read -r kind dir <<< "$line"
+[ -n "$dir" ] || { echo "gransweep: no task $SLURM_ARRAY_TASK_ID in $tasks" >&2; exit 1; }
+exec >>"$dir/worker.log" 2>&1
+echo "=== dem-sweep: attempt (Slurm task ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID} on $(hostname)): $kind $dir ==="
+case "$kind" in
+  run) "$dem_run" "$dir/scene.json" --out "$dir" --quiet --threads "${SLURM_CPUS_PER_TASK:-1}" ;;
+  prepare) "$dem_run" "$dir/scene.json" --out "$dir" --prepare-only --quiet --threads "${SLURM_CPUS_PER_TASK:-1}" ;;
+  resume) "$dem_run" --resume "$dir" --quiet --threads "${SLURM_CPUS_PER_TASK:-1}" ;;
+  *) echo "gransweep: unknown task kind $kind" >&2; false ;;
+esac
+code=$?
+echo "$code" > "$dir/slurm-exit.tmp" && mv -f "$dir/slurm-exit.tmp" "$dir/slurm-exit"
+exit "$code"
+)";
+
+bool slurm_state_is_live(const std::string& s) {
+  static const std::set<std::string> live = {"PENDING",    "RUNNING",   "CONFIGURING",
+                                             "COMPLETING", "SUSPENDED", "REQUEUED",
+                                             "RESIZING",   "SIGNALING", "STAGE_OUT"};
+  return live.count(s) > 0;
+}
+
+std::string array_of(const std::string& task_id) {
+  return task_id.substr(0, task_id.find('_'));
+}
+
+struct Running {
+  std::string hash, scene_json, slurm_job;
+  fs::path run_dir;
+};
+
+class SlurmRunner {
+ public:
+  SlurmRunner(const RunOptions& o, const SlurmOptions& s, std::string dem_run, CampaignDb& db)
+      : o_(o), s_(s), dem_run_(std::move(dem_run)), db_(db) {
+    runs_root_ = fs::absolute(fs::path(s.runs_dir.empty() ? o.db_path + ".runs" : s.runs_dir))
+                     .lexically_normal();
+    slurm_dir_ = runs_root_ / "slurm";
+  }
+
+  int run() {
+    std::error_code ec;
+    fs::create_directories(slurm_dir_, ec);
+    if (ec) {
+      std::cerr << "error: cannot create " << slurm_dir_ << ": " << ec.message() << "\n";
+      return 1;
+    }
+    max_array_ = s_.max_array > 0 ? s_.max_array : cluster_max_array_size();
+    write_file_atomically((slurm_dir_ / "gransweep-task.sh").string(), kArrayScript);
+    fs::permissions(slurm_dir_ / "gransweep-task.sh",
+                    fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                        fs::perms::others_read | fs::perms::others_exec);
+    adopt_submitting();
+    while (!g_slurm_stop) {
+      reconcile();
+      if (g_slurm_stop) break;
+      if (!submit_pending()) return 1;
+      const auto c = counts();
+      progress(c);
+      if (!o_.follow && c.at("pending") == 0 && c.at("running") == 0) break;
+      const auto until = Clock::now() + std::chrono::duration<double>(s_.poll_seconds);
+      while (!g_slurm_stop && Clock::now() < until) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    }
+    const auto c = counts();
+    if (g_slurm_stop) {
+      std::cerr << "dem-sweep: stopped by signal " << g_slurm_stop << "; " << c.at("running")
+                << " jobs stay with Slurm: the next dem-sweep run --executor slurm adopts them\n";
+      return 130;
+    }
+    std::cerr << "dem-sweep: finished: " << c.at("done") << " done, " << c.at("failed") << " failed"
+              << (c.at("cancelled") ? ", " + std::to_string(c.at("cancelled")) + " cancelled" : "")
+              << "\n";
+    return 0;
+  }
+
+ private:
+  std::map<std::string, long long> counts() {
+    std::map<std::string, long long> out = {
+        {"pending", 0}, {"running", 0}, {"done", 0}, {"failed", 0}, {"cancelled", 0}};
+    Statement s(db_.handle(),
+                in_scope("SELECT state, count(*) FROM jobs WHERE ", " GROUP BY state").c_str());
+    s.bind(1, o_.campaign);
+    while (s.step()) out[s.column_text(0)] = s.column_int(1);
+    return out;
+  }
+
+  void progress(const std::map<std::string, long long>& c) {
+    if (o_.quiet) return;
+    std::ostringstream line;
+    line << "done " << c.at("done") << " / in Slurm " << c.at("running") << " / failed "
+         << c.at("failed") << " / pending " << c.at("pending");
+    if (line.str() != last_line_) std::cerr << line.str() << "\n" << std::flush;
+    last_line_ = line.str();
+  }
+
+  long long cluster_max_array_size() {
+    const CommandResult r = run_command({"scontrol", "show", "config"});
+    std::istringstream in(r.out);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("MaxArraySize", 0) == 0) {
+        const auto eq = line.find('=');
+        if (eq != std::string::npos) {
+          try {
+            return std::max(1LL, std::stoll(line.substr(eq + 1)));
+          } catch (const std::exception&) {
+          }
+        }
+      }
+    }
+    return 1001;  // Slurm's default
+  }
+
+  std::vector<Running> running_jobs(const std::string& slurm_like) {
+    std::vector<Running> out;
+    Statement s(db_.handle(),
+                in_scope("SELECT hash, scene_json, slurm_job, run_dir FROM jobs WHERE state = "
+                         "'running' AND slurm_job LIKE ?2 ESCAPE '\\' AND ")
+                    .c_str());
+    s.bind(1, o_.campaign).bind(2, slurm_like);
+    while (s.step()) {
+      out.push_back({s.column_text(0), s.column_text(1), s.column_text(2), s.column_text(3)});
+    }
+    return out;
+  }
+
+  // Jobs claimed by a runner that died around its sbatch: the array, if sbatch made it,
+  // is found by name and adopted; otherwise the claim is undone.
+  void adopt_submitting() {
+    {  // claimed, and the runner died before it marked them for sbatch
+      Statement u(db_.handle(),
+                  in_scope("UPDATE jobs SET state = 'pending', attempts = max(attempts - 1, 0) "
+                           "WHERE state = 'running' AND host = 'slurm' AND slurm_job IS NULL AND ")
+                      .c_str());
+      u.bind(1, o_.campaign);
+      u.run();
+    }
+    for (const Running& j : running_jobs(std::string(kSubmitting) + "%")) {
+      const std::string rest = j.slurm_job.substr(std::string(kSubmitting).size());
+      const std::string tag = rest.substr(0, rest.find('_'));
+      const std::string task = rest.substr(rest.find('_') + 1);
+      const SlurmStates found = slurm_states({"gransweep-" + tag}, /*by_name=*/true);
+      std::string adopted;
+      for (const auto& [id, state] : found.states) {
+        if (id.substr(id.find('_') + 1) == task) adopted = id;
+      }
+      if (!adopted.empty()) {
+        set_slurm_job(j.hash, adopted);
+      } else if (found.ok && !fs::exists(j.run_dir / kExitFile)) {
+        mark_job(db_, j.hash, "pending", std::nullopt, "", /*undo_claim=*/true);
+        clear_slurm_job(j.hash);
+      }
+    }
+  }
+
+  void set_slurm_job(const std::string& hash, const std::string& id) {
+    Statement u(db_.handle(), "UPDATE jobs SET slurm_job = ? WHERE hash = ?");
+    u.bind(1, id).bind(2, hash);
+    u.run();
+  }
+
+  void clear_slurm_job(const std::string& hash) {
+    Statement u(db_.handle(), "UPDATE jobs SET slurm_job = NULL WHERE hash = ?");
+    u.bind(1, hash);
+    u.run();
+  }
+
+  // Ingests or fails the tasks that ended; re-queues those that vanished.
+  void reconcile() {
+    const std::vector<Running> jobs = running_jobs("%\\_%");
+    if (jobs.empty()) return;
+    std::set<std::string> arrays;
+    for (const Running& j : jobs) {
+      if (j.slurm_job.rfind(kSubmitting, 0) != 0) arrays.insert(array_of(j.slurm_job));
+    }
+    const SlurmStates states = slurm_states({arrays.begin(), arrays.end()});
+    std::map<std::string, std::string> state_of(states.states.begin(), states.states.end());
+    for (const Running& j : jobs) {
+      if (j.slurm_job.rfind(kSubmitting, 0) == 0) continue;
+      std::ifstream exit_file(j.run_dir / kExitFile);
+      long long code = 0;
+      if (exit_file >> code) {
+        finish(j, code);
+        continue;
+      }
+      const auto it = state_of.find(j.slurm_job);
+      if (it != state_of.end() && slurm_state_is_live(it->second)) {
+        missing_[j.hash] = 0;
+        continue;
+      }
+      // Ended without an exit file, or unknown to squeue: seen so twice (an exit file
+      // written on another node may take a moment to show here), it vanished.
+      if (!states.ok || ++missing_[j.hash] < 2) continue;
+      missing_.erase(j.hash);
+      const std::string how =
+          it == state_of.end() ? "is no longer known to Slurm" : "ended (" + it->second + ")";
+      std::string error = "Slurm task " + j.slurm_job + " " + how + " without a result";
+      const std::string tail = log_tail(j.run_dir / "worker.log");
+      if (!tail.empty()) error += "\n" + tail;
+      remove_partial_files(j.run_dir);
+      mark_job(db_, j.hash, state_after_failure(-1, job_attempts(db_, j.hash)), std::nullopt,
+               error);
+    }
+  }
+
+  void finish(const Running& j, long long code) {
+    std::error_code ec;
+    if (code == 0) {
+      try {
+        ingest_summary(db_, j.hash, j.scene_json, read_summary(j.run_dir));
+      } catch (const SummaryError& e) {
+        mark_job(db_, j.hash, "failed", 0, e.what());
+      }
+    } else {
+      remove_partial_files(j.run_dir);
+      // As the local executor: a failed resume may be the checkpoint's fault.
+      if (code != 2 && code != 3) fs::remove(j.run_dir / "checkpoint.h5", ec);
+      mark_job(db_, j.hash, state_after_failure(code, job_attempts(db_, j.hash)), code,
+               log_tail(j.run_dir / "worker.log"));
+    }
+    fs::remove(j.run_dir / kExitFile, ec);
+  }
+
+  // Prepares a claimed job's run directory; returns its task line ("run DIR"), or empty
+  // when the job needed no task (ingested from an earlier result, or failed).
+  std::string prepare(const ClaimedJob& c) {
+    for (const std::string* h : {&c.hash, &c.depends_on}) {
+      if ((h == &c.hash || !h->empty()) && !is_job_hash(*h)) {
+        mark_job(db_, c.hash, "failed", std::nullopt,
+                 "the database holds an invalid job hash \"" + h->substr(0, 80) +
+                     "\" (64 lower-case hex digits expected); refusing to use it as a path");
+        return {};
+      }
+    }
+    const fs::path dir = runs_root_ / c.hash;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (fs::is_symlink(dir, ec) || !fs::is_directory(fs::symlink_status(dir, ec))) {
+      mark_job(db_, c.hash, "failed", std::nullopt,
+               "the run directory " + dir.string() + " is a symlink or not a directory");
+      return {};
+    }
+    remove_partial_files(dir);
+    fs::remove(dir / kExitFile, ec);
+    if (fs::exists(dir / "summary.json")) {
+      try {
+        RunSummary s = read_summary(dir);
+        const auto prov = s.json.find("provenance");
+        if (prov != s.json.end() && prov->is_object() &&
+            prov->value("code_version", "") == code_version()) {
+          ingest_summary(db_, c.hash, c.scene_json, s);
+          return {};
+        }
+      } catch (const SummaryError&) {
+      }
+      fs::remove(dir / "summary.json", ec);
+      fs::remove(dir / "checkpoint.h5", ec);
+    }
+    if (fs::exists(dir / "checkpoint.h5") && fs::exists(dir / "scene.json")) {
+      return "resume " + dir.string();
+    }
+    try {
+      const std::string specimen_file = c.depends_on.empty()
+                                            ? std::string()
+                                            : (runs_root_ / c.depends_on / "specimen.h5").string();
+      write_file_atomically((dir / "scene.json").string(),
+                            run_scene_text(c.scene_json, c.specimen_job, specimen_file));
+    } catch (const std::exception& e) {
+      mark_job(db_, c.hash, "failed", std::nullopt,
+               std::string("cannot write scene.json: ") + e.what());
+      return {};
+    }
+    return (c.specimen_job ? "prepare " : "run ") + dir.string();
+  }
+
+  // Claims and submits what is claimable, one array per at most max_array_ jobs. False
+  // when sbatch failed (the jobs are pending again; the error was printed).
+  bool submit_pending() {
+    while (!g_slurm_stop) {
+      const std::vector<ClaimedJob> claimed =
+          claim_jobs(db_, o_.campaign, max_array_, kHost, runs_root_);
+      if (claimed.empty()) return true;
+      std::vector<std::pair<std::string, std::string>> tasks;  // hash, task line
+      for (const ClaimedJob& c : claimed) {
+        const std::string line = prepare(c);
+        if (!line.empty()) tasks.emplace_back(c.hash, line);
+      }
+      if (tasks.empty()) continue;
+      const std::string tag = std::to_string(::getpid()) + "-" +
+                              std::to_string(std::time(nullptr)) + "-" + std::to_string(++batches_);
+      const fs::path task_file = slurm_dir_ / ("tasks-" + tag + ".txt");
+      std::string text;
+      for (const auto& t : tasks) text += t.second + "\n";
+      write_file_atomically(task_file.string(), text);
+      {
+        Transaction t(db_);
+        for (std::size_t i = 0; i < tasks.size(); ++i) {
+          set_slurm_job(tasks[i].first, kSubmitting + tag + "_" + std::to_string(i));
+        }
+        t.commit();
+      }
+      std::vector<std::string> argv = {
+          "sbatch",
+          "--parsable",
+          "--job-name=gransweep-" + tag,
+          "--array=0-" + std::to_string(tasks.size() - 1) +
+              (s_.throttle > 0 ? "%" + std::to_string(s_.throttle) : ""),
+          "--output=" + (slurm_dir_ / "%A_%a.out").string(),
+          "--cpus-per-task=1",
+      };
+      if (!s_.partition.empty()) argv.push_back("--partition=" + s_.partition);
+      argv.insert(argv.end(), s_.sbatch_opts.begin(), s_.sbatch_opts.end());
+      argv.insert(argv.end(),
+                  {(slurm_dir_ / "gransweep-task.sh").string(), task_file.string(), dem_run_});
+      const CommandResult r = run_command(argv);
+      std::string id = r.out.substr(0, r.out.find_first_of(";\n"));
+      if (r.exit_code != 0 || id.empty() ||
+          id.find_first_not_of("0123456789") != std::string::npos) {
+        Transaction t(db_);
+        for (const auto& task : tasks) {
+          mark_job(db_, task.first, "pending", std::nullopt, "", /*undo_claim=*/true);
+          clear_slurm_job(task.first);
+        }
+        t.commit();
+        std::cerr << "error: sbatch failed (exit " << r.exit_code << "): " << r.err << r.out
+                  << "\n";
+        return false;
+      }
+      Transaction t(db_);
+      for (std::size_t i = 0; i < tasks.size(); ++i) {
+        set_slurm_job(tasks[i].first, id + "_" + std::to_string(i));
+      }
+      t.commit();
+      if (!o_.quiet) {
+        std::cerr << "dem-sweep: submitted " << tasks.size() << " jobs as Slurm array " << id
+                  << "\n";
+      }
+    }
+    return true;
+  }
+
+  const RunOptions& o_;
+  const SlurmOptions& s_;
+  std::string dem_run_;
+  CampaignDb& db_;
+  fs::path runs_root_, slurm_dir_;
+  long long max_array_ = 1001;
+  long long batches_ = 0;
+  std::map<std::string, int> missing_;
+  std::string last_line_;
+};
+
+}  // namespace
+
+SlurmStates slurm_states(const std::vector<std::string>& ids_or_names, bool by_name) {
+  SlurmStates out;
+  if (ids_or_names.empty()) {
+    out.ok = true;
+    return out;
+  }
+  std::string list;
+  for (const auto& i : ids_or_names) list += (list.empty() ? "" : ",") + i;
+  // -r: one line per array task, pending ones too; -t all: ended tasks while Slurm still
+  // remembers them (MinJobAge).
+  const CommandResult r =
+      run_command({"squeue", "-h", "-r", "-t", "all", "-o", "%i %T", by_name ? "-n" : "-j", list});
+  // squeue exits 1 for a -j list it no longer knows at all: an empty answer.
+  out.ok =
+      r.exit_code == 0 || (r.exit_code == 1 && r.err.find("Invalid job id") != std::string::npos);
+  std::istringstream in(r.out);
+  std::string id, state;
+  while (in >> id >> state) out.states.emplace_back(id, state);
+  return out;
+}
+
+std::vector<std::string> slurm_ids_of_running(CampaignDb& db, long long campaign) {
+  std::vector<std::string> out;
+  {  // a schema-1 database opened read-only has no Slurm jobs (nor the column)
+    Statement has(db.handle(),
+                  "SELECT count(*) FROM pragma_table_info('jobs') WHERE name = 'slurm_job'");
+    if (!has.step() || has.column_int(0) == 0) return out;
+  }
+  Statement s(db.handle(), in_scope("SELECT slurm_job FROM jobs WHERE state = 'running' AND "
+                                    "slurm_job LIKE '%\\_%' ESCAPE '\\' AND "
+                                    "slurm_job NOT LIKE 'submitting:%' AND ")
+                               .c_str());
+  s.bind(1, campaign);
+  while (s.step()) out.push_back(s.column_text(0));
+  return out;
+}
+
+std::string slurm_cancel(const std::vector<std::string>& ids) {
+  if (ids.empty()) return {};
+  std::vector<std::string> argv = {"scancel"};
+  argv.insert(argv.end(), ids.begin(), ids.end());
+  const CommandResult r = run_command(argv);
+  return r.exit_code == 0 ? std::string()
+                          : "scancel failed (exit " + std::to_string(r.exit_code) + "): " + r.err;
+}
+
+int run_slurm(const RunOptions& options, const SlurmOptions& slurm) {
+  const std::string dem_run = find_dem_run(options.dem_run);
+  if (run_command({"squeue", "--version"}).exit_code != 0) {
+    std::cerr << "error: --executor slurm: squeue does not run here (no Slurm client, or "
+                 "SLURM_CONF unset?)\n";
+    return 2;
+  }
+  RunnerLock lock;
+  int code = 0;
+  std::optional<CampaignDb> db = open_for_runner(options, lock, &code);
+  if (!db) return code;
+  g_slurm_stop = 0;
+  on_stop_signals(on_slurm_stop);
+  SlurmRunner runner(options, slurm, dem_run, *db);
+  return runner.run();
+}
+
+}  // namespace gransweep::runner
