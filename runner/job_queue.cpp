@@ -25,20 +25,28 @@ std::vector<ClaimedJob> claim_jobs(CampaignDb& db, long long campaign, long long
                          "coalesce(char(10) || (SELECT s.error FROM jobs s WHERE s.hash = "
                          "jobs.depends_on), ''), "
                          "finished = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') "
-                         "WHERE state = 'pending' AND depends_on IN "
-                         "(SELECT hash FROM jobs WHERE state = ?2) AND ")
+                         // +state: driven by jobs_by_dependency from the (few) failed
+                         // specimen jobs, not by every pending job.
+                         "WHERE +state = 'pending' AND depends_on IN "
+                         "(SELECT hash FROM jobs WHERE state = ?2 AND role = 'specimen') AND ")
                     .c_str());
     u.bind(1, campaign).bind(2, std::string(dep_state));
     u.run();
   }
-  {
+  // Specimen jobs first, then run jobs, each in rowid order: two queries that read the
+  // state index in order and stop at the limit (one ORDER BY role would sort every
+  // pending job on every claim: 7 ms per claim at 10,000 jobs).
+  for (const char* role : {"specimen", "run"}) {
+    if (static_cast<long long>(claimed.size()) >= n) break;
     Statement s(db.handle(), in_scope("SELECT hash, scene_json, attempts, role, depends_on FROM "
-                                      "jobs WHERE state = 'pending' AND (depends_on IS NULL OR "
-                                      "depends_on IN (SELECT hash FROM jobs WHERE state = "
-                                      "'done')) AND ",
-                                      " ORDER BY role = 'specimen' DESC, rowid LIMIT ?2")
+                                      "jobs WHERE state = 'pending' AND role = ?3 AND "
+                                      "(depends_on IS NULL OR depends_on IN (SELECT hash FROM "
+                                      "jobs WHERE state = 'done')) AND ",
+                                      " ORDER BY rowid LIMIT ?2")
                                  .c_str());
-    s.bind(1, campaign).bind(2, n);
+    s.bind(1, campaign)
+        .bind(2, n - static_cast<long long>(claimed.size()))
+        .bind(3, std::string(role));
     while (s.step()) {
       claimed.push_back({s.column_text(0), s.column_text(1), s.column_int(2) + 1,
                          s.column_text(3) == "specimen", s.column_text(4)});

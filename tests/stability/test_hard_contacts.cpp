@@ -155,7 +155,9 @@ INSTANTIATE_TEST_SUITE_P(ElasticAndHysteretic, ContactLawExtremes,
 // Shear with either normal spring, undamped; each prepares its own specimen (the
 // preparation uses the scene's E_r and damping). Measured: E_r = 1: balance error
 // 6.6e-8, sigma_n -0.09 % (max deviation 0.20 %), mu_consistency -4.6e-5; E_r = 10:
-// 8.6e-8, -0.10 % (1.2 %), -1.9e-5.
+// 8.6e-8, -0.10 % (1.2 %), -1.9e-5. The balance error depends on the trajectory, which
+// another build's rounding changes: the ASan/UBSan build (-O2) gives 1.6e-6 at E_r = 1.
+// So its bound is 1e-5, as for the contact-law cases; a missing ledger term is ~1e-2.
 class ShearWithNormalSpring : public ::testing::TestWithParam<double> {};
 
 TEST_P(ShearWithNormalSpring, StaysFiniteHoldsSigmaNAndClosesTheLedger) {
@@ -173,7 +175,7 @@ TEST_P(ShearWithNormalSpring, StaysFiniteHoldsSigmaNAndClosesTheLedger) {
       s["mu_s_mean"].get<double>());
   EXPECT_TRUE(json_all_finite(s));
   EXPECT_EQ(count_non_finite_in_h5(dir / "run" / "series.h5"), 0u);
-  EXPECT_LT(s["energy_balance_error"].get<double>(), 1e-6);  // x10 margin
+  EXPECT_LT(s["energy_balance_error"].get<double>(), 1e-5);
   EXPECT_LT(std::abs(s["sigma_n_rel_error"].get<double>()), 0.01);
   EXPECT_LT(s["sigma_n_max_rel_deviation"].get<double>(), 0.04);
   EXPECT_LT(std::abs(s["mu_consistency"].get<double>()), 5e-4);
