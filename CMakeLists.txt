@@ -10,6 +10,7 @@ endif()
 
 option(GRANSWEEP_WERROR "Treat warnings as errors" ON)
 option(GRANSWEEP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GRANSWEEP_FUZZ "Build the libFuzzer targets in fuzz/ (Clang only; scripts/fuzz)" OFF)
 
 # Instruction set of the build. x86-64-v3 (AVX2, FMA; Intel Haswell / AMD Zen and
 # later) runs the contact law about a third faster than the x86-64 baseline. Results
@@ -32,7 +33,23 @@ else()
   set(GRANSWEEP_TIMEOUT_FACTOR 1)
 endif()
 
+# libFuzzer (fuzz/): coverage instrumentation plus ASan and UBSan on every library, so a
+# memory error or undefined behaviour in a loader is a finding, not only a crash.
+if(GRANSWEEP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GRANSWEEP_FUZZ needs Clang for libFuzzer (CMAKE_CXX_COMPILER_ID is "
+                        "${CMAKE_CXX_COMPILER_ID}): configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_compile_options(-Wall -Wextra)
+if(GRANSWEEP_FUZZ)
+  # Clang, unlike GCC, flags the unused kClass of explicit specializations (h5_io.cpp).
+  add_compile_options(-Wno-unused-const-variable)
+endif()
 if(GRANSWEEP_SANITIZE)
   # GCC 12 warns maybe-uninitialized inside std::regex and std::function once the code
   # is instrumented (a known false positive of -fsanitize); the normal build keeps it.
@@ -61,7 +78,11 @@ endif()
 add_subdirectory(schemas)
 add_subdirectory(core)
 add_subdirectory(runner)
-add_subdirectory(bench)
+if(GRANSWEEP_FUZZ)
+  add_subdirectory(fuzz)
+else()  # the fuzz build skips the benchmarks (Google Benchmark is not instrumented)
+  add_subdirectory(bench)
+endif()
 
 if(GRANSWEEP_BUILD_TESTS)
   enable_testing()
@@ -70,6 +91,7 @@ if(GRANSWEEP_BUILD_TESTS)
   add_subdirectory(tests/runner)
   add_subdirectory(tests/stability)
   add_subdirectory(tests/paper)
+  add_subdirectory(tests/fuzz)
   add_subdirectory(tests/chaos)
   add_subdirectory(tests/slurm)
 endif()

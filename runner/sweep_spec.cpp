@@ -72,7 +72,12 @@ std::string spec_pointer(const std::string& section, const std::string& key) {
 // Shown value: short enough for one error line.
 std::string shown(const Json& v) {
   std::string s = v.dump();
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  if (s.size() > 60) {
+    // Cut between characters, not inside a UTF-8 sequence (as in json_schema.cpp).
+    std::size_t cut = 57;
+    while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+    s = s.substr(0, cut) + "...";
+  }
   return s;
 }
 

@@ -356,7 +356,13 @@ std::string describe_value(const Json* v) {
   if (v == nullptr) return "nothing";
   if (v->is_string()) {
     std::string s = v->get<std::string>();
-    if (s.size() > 40) s = s.substr(0, 37) + "...";
+    if (s.size() > 40) {
+      // Cut between characters: dump() throws on a cut UTF-8 sequence, which escaped the
+      // loader as nlohmann's type_error (fuzz/regressions/scene_loader).
+      std::size_t cut = 37;
+      while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+      s = s.substr(0, cut) + "...";
+    }
     return Json(s).dump();
   }
   if (v->is_array()) {

@@ -359,6 +359,19 @@ std::vector<std::string> check_shear(const Scene& s) {
   return errors;
 }
 
+// Wraps x into [0, L) on the periodic axes, exactly. Box::wrap's x - L * floor(x / L)
+// leaves a tiny negative x when x / L rounds onto a whole number (x = -0.2, L = 0.01
+// gives -6.9e-18 with FMA), and any x at all beyond |x| / L = 2^53 (x = 1e20, L = 0.3
+// gives -9406); fmod is exact (fuzz/regressions/scene_loader).
+void wrap_into_box(const Box& box, Vec3& x) {
+  for (int k = 0; k < 3; ++k) {
+    if (!box.periodic[k]) continue;
+    double r = std::fmod(x[k], box.size[k]);  // exact, in (-L, L)
+    if (r < 0) r += box.size[k];              // rounded, so it may reach L
+    x[k] = r < box.size[k] ? r : 0;
+  }
+}
+
 }  // namespace
 
 Scene load_scene_text(const std::string& json_text, const std::string& source_dir) {
@@ -369,7 +382,7 @@ Scene load_scene_text(const std::string& json_text, const std::string& source_di
   Scene scene = build(doc, source_dir);
   auto errors = scene.kind == "simple_shear" ? check_shear(scene) : check_free(scene);
   if (!errors.empty()) fail(std::move(errors));
-  for (ParticleInit& p : scene.particles) scene.box.wrap(p.x);
+  for (ParticleInit& p : scene.particles) wrap_into_box(scene.box, p.x);
   return scene;
 }
 
