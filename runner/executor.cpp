@@ -558,14 +558,19 @@ std::optional<CampaignDb> open_for_runner(const RunOptions& options, RunnerLock&
   return db;
 }
 
-void on_stop_signals(void (*handler)(int)) {
+void on_stop_signals() {
+  g_stop_signal = 0;
   struct sigaction sa {};
-  sa.sa_handler = handler;
+  sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = 0;  // no SA_RESTART: sleeps end early
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
+}
+
+int stop_signal() {
+  return g_stop_signal;
 }
 
 int run_local(const RunOptions& options) {
@@ -574,8 +579,7 @@ int run_local(const RunOptions& options) {
   int code = 0;
   std::optional<CampaignDb> db = open_for_runner(options, lock, &code);
   if (!db) return code;
-  g_stop_signal = 0;
-  on_stop_signals(on_stop_signal);
+  on_stop_signals();
   sigset_t child;  // taken synchronously by wait_for_child_or
   sigemptyset(&child);
   sigaddset(&child, SIGCHLD);

@@ -56,9 +56,12 @@ int run_local(const RunOptions& options);
 std::optional<CampaignDb> open_for_runner(const RunOptions& options, RunnerLock& lock,
                                           int* exit_code);
 
-// SIGINT and SIGTERM call handler (without SA_RESTART, so sleeps end early); SIGPIPE is
-// ignored.
-void on_stop_signals(void (*handler)(int));
+// From now on SIGINT and SIGTERM only record themselves (without SA_RESTART, so sleeps
+// end early) for stop_signal(); SIGPIPE is ignored. Both executors stop on it.
+void on_stop_signals();
+
+// The stop signal received since on_stop_signals(), or 0.
+int stop_signal();
 
 // dem-sweep retry: failed jobs (of one campaign, or all with 0) back to pending with
 // attempts 0. Returns how many.

@@ -28,12 +28,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-volatile std::sig_atomic_t g_slurm_stop = 0;
-
-extern "C" void on_slurm_stop(int sig) {
-  g_slurm_stop = sig;
-}
-
 constexpr const char* kHost = "slurm";
 constexpr const char* kExitFile = "slurm-exit";
 constexpr const char* kSubmitting = "submitting:";
@@ -101,21 +95,21 @@ class SlurmRunner {
                     fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                         fs::perms::others_read | fs::perms::others_exec);
     adopt_submitting();
-    while (!g_slurm_stop) {
+    while (!stop_signal()) {
       reconcile();
-      if (g_slurm_stop) break;
+      if (stop_signal()) break;
       if (!submit_pending()) return 1;
       const auto c = counts();
       progress(c);
       if (!o_.follow && c.at("pending") == 0 && c.at("running") == 0) break;
       const auto until = Clock::now() + std::chrono::duration<double>(s_.poll_seconds);
-      while (!g_slurm_stop && Clock::now() < until) {
+      while (!stop_signal() && Clock::now() < until) {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
       }
     }
     const auto c = counts();
-    if (g_slurm_stop) {
-      std::cerr << "dem-sweep: stopped by signal " << g_slurm_stop << "; " << c.at("running")
+    if (stop_signal()) {
+      std::cerr << "dem-sweep: stopped by signal " << stop_signal() << "; " << c.at("running")
                 << " jobs stay with Slurm: the next dem-sweep run --executor slurm adopts them\n";
       return 130;
     }
@@ -328,7 +322,7 @@ class SlurmRunner {
   // Claims and submits what is claimable, one array per at most max_array_ jobs. False
   // when sbatch failed (the jobs are pending again; the error was printed).
   bool submit_pending() {
-    while (!g_slurm_stop) {
+    while (!stop_signal()) {
       const std::vector<ClaimedJob> claimed =
           claim_jobs(db_, o_.campaign, max_array_, kHost, runs_root_);
       if (claimed.empty()) return true;
@@ -461,8 +455,7 @@ int run_slurm(const RunOptions& options, const SlurmOptions& slurm) {
   int code = 0;
   std::optional<CampaignDb> db = open_for_runner(options, lock, &code);
   if (!db) return code;
-  g_slurm_stop = 0;
-  on_stop_signals(on_slurm_stop);
+  on_stop_signals();
   SlurmRunner runner(options, slurm, dem_run, *db);
   return runner.run();
 }
