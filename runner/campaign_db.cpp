@@ -144,6 +144,10 @@ CampaignDb CampaignDb::open(const std::string& path, bool read_only) {
   CampaignDb out(db);  // closes db whatever happens next
   if (rc != SQLITE_OK) fail(db, "cannot open the database \"" + path + "\"");
   sqlite3_busy_timeout(db, 5000);
+  // A database file may come from elsewhere: its schema (views, triggers) gets no
+  // functions with side effects, and SQL cannot corrupt the file on purpose.
+  sqlite3_db_config(db, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
+  out.exec("PRAGMA trusted_schema = OFF");
   out.exec("PRAGMA foreign_keys = ON");
   // Reading user_version also tells a non-database file apart ("file is not a database").
   const long long version = scalar(db, "PRAGMA user_version");

@@ -146,7 +146,10 @@ class Runner {
         if (started > 0) next_claim = now;  // maybe more to claim on the next turn
       }
       progress(false);
-      if (idle && !o_.follow && counts()["pending"] == 0) break;
+      if (idle && !o_.follow) {
+        // Done, or what is left waits for jobs another host holds (see recover()).
+        if (counts()["pending"] == 0 || (claimed_ == 0 && !foreign_running().empty())) break;
+      }
       wait_for_child_or(std::chrono::milliseconds(20));
     }
     if (g_stop_signal) {
@@ -193,11 +196,38 @@ class Runner {
       }
     }
     Transaction t(db_);
-    // Jobs in Slurm's hands (slurm_job set) stay running: the Slurm executor adopts them.
-    db_.exec(
-        "UPDATE jobs SET state = 'pending', attempts = max(attempts - 1, 0), pid = NULL "
-        "WHERE state = 'running' AND slurm_job IS NULL");
+    // This host's jobs have no worker any more (killed above, or dead with their runner),
+    // nor have the Slurm executor's claims that never reached sbatch. Jobs in Slurm's
+    // hands (slurm_job set) stay running: the Slurm executor adopts them.
+    Statement u(db_.handle(),
+                "UPDATE jobs SET state = 'pending', attempts = max(attempts - 1, 0), pid = NULL "
+                "WHERE state = 'running' AND slurm_job IS NULL AND "
+                "(host = ? OR host = 'slurm' OR host IS NULL)");
+    u.bind(1, host_);
+    u.run();
     t.commit();
+    // Another host's workers cannot be seen from here: they may still be running (a
+    // runner there lost its lock with its network), so their jobs are not run twice.
+    for (const auto& [host, n] : foreign_running()) {
+      std::cerr << "dem-sweep: warning: " << n << " job" << (n == 1 ? " is" : "s are")
+                << " marked running on host " << host
+                << ", whose runner stopped without putting them back; they are left alone. "
+                   "Once no worker of them runs there, `dem-sweep retry --db "
+                << o_.db_path << " --host " << host << "` queues them again\n";
+    }
+  }
+
+  // Jobs of the scope marked running (outside Slurm) by a runner on another host.
+  std::map<std::string, long long> foreign_running() {
+    std::map<std::string, long long> out;
+    Statement s(db_.handle(), in_scope("SELECT host, count(*) FROM jobs WHERE state = 'running' "
+                                       "AND slurm_job IS NULL AND host <> ?2 AND host <> 'slurm' "
+                                       "AND ",
+                                       " GROUP BY host")
+                                  .c_str());
+    s.bind(1, o_.campaign).bind(2, host_);
+    while (s.step()) out[s.column_text(0)] = s.column_int(1);
+    return out;
   }
 
   std::map<std::string, long long> counts() {
@@ -246,70 +276,36 @@ class Runner {
   // first. Pending run jobs whose specimen job failed fail too (cancelled: are cancelled).
   std::size_t claim_and_start(int n) {
     std::size_t started = 0;
-    for (const ClaimedJob& c : claim_jobs(db_, o_.campaign, n, host_, runs_root_)) {
-      if (start(c.hash, c.scene_json, c.attempt, c.specimen_job, c.depends_on)) ++started;
+    const std::vector<ClaimedJob> claimed = claim_jobs(db_, o_.campaign, n, host_, runs_root_);
+    claimed_ = claimed.size();
+    for (const ClaimedJob& c : claimed) {
+      if (start(c)) ++started;
     }
     return started;
   }
 
   // Starts the worker of a claimed job; false when the job needed none (its run dir held
   // a result already, now ingested) or could not be started (then it failed).
-  bool start(const std::string& hash, const std::string& scene_json, long long attempt,
-             bool specimen_job, const std::string& depends_on) {
-    // The hashes become path components: anything but 64 hex digits (a database edited
-    // by hand, or from elsewhere) could name a directory outside <db>.runs.
-    for (const std::string* h : {&hash, &depends_on}) {
-      if ((h == &hash || !h->empty()) && !is_job_hash(*h)) {
-        mark(hash, "failed", std::nullopt,
-             "the database holds an invalid job hash \"" + h->substr(0, 80) +
-                 "\" (64 lower-case hex digits expected); refusing to use it as a path");
-        return false;
-      }
-    }
-    const fs::path dir = runs_root_ / hash;
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    // A run directory must be a real directory inside <db>.runs, not a symlink to
-    // somewhere else (the runner deletes and writes files in it).
-    if (fs::is_symlink(runs_root_ / hash, ec) || !fs::is_directory(fs::symlink_status(dir, ec))) {
-      mark(hash, "failed", std::nullopt,
-           "the run directory " + dir.string() + " is a symlink or not a directory; refusing it");
+  bool start(const ClaimedJob& c) {
+    const std::string& hash = c.hash;
+    RunDirPlan plan = plan_run_dir(runs_root_, c);
+    if (plan.kind == RunDirPlan::kFailed) {
+      mark(hash, "failed", std::nullopt, plan.error);
       return false;
     }
-    remove_partial_files(dir);  // of an attempt that was killed
-    // A result already there (the runner died between the worker finishing and the
-    // ingest): ingest it instead of running again, if this code version produced it.
-    if (fs::exists(dir / "summary.json")) {
-      try {
-        RunSummary s = read_summary(dir);
-        const auto prov = s.json.find("provenance");
-        if (prov != s.json.end() && prov->is_object() &&
-            prov->value("code_version", "") == code_version()) {
-          ingest_summary(db_, hash, scene_json, s);
-          ++finished_here_;
-          return false;
-        }
-      } catch (const SummaryError&) {
-      }
-      fs::remove(dir / "summary.json", ec);  // unreadable or stale: run again
-      fs::remove(dir / "checkpoint.h5", ec);
+    if (plan.kind == RunDirPlan::kIngest) {
+      ingest_summary(db_, hash, c.scene_json, plan.summary);
+      ++finished_here_;
+      return false;
     }
-    const bool resume = fs::exists(dir / "checkpoint.h5") && fs::exists(dir / "scene.json");
+    const fs::path& dir = plan.dir;
+    const bool resume = plan.kind == RunDirPlan::kResume;
     std::vector<std::string> args = {dem_run_};
     if (resume) {
       args.insert(args.end(), {"--resume", dir.string()});
     } else {
-      try {
-        const std::string specimen_file =
-            depends_on.empty() ? std::string() : (runs_root_ / depends_on / "specimen.h5").string();
-        write_file_atomically((dir / "scene.json").string(),
-                              run_scene_text(scene_json, specimen_job, specimen_file));
-      } catch (const std::exception& e) {
-        mark(hash, "failed", std::nullopt, std::string("cannot write scene.json: ") + e.what());
-        return false;
-      }
       args.insert(args.end(), {(dir / "scene.json").string(), "--out", dir.string()});
-      if (specimen_job) args.push_back("--prepare-only");
+      if (c.specimen_job) args.push_back("--prepare-only");
     }
     args.insert(args.end(), {"--quiet", "--threads", std::to_string(threads_)});
 
@@ -321,7 +317,7 @@ class Runner {
            "cannot open " + log.string() + ": " + std::strerror(errno));
       return false;
     }
-    std::string header = "=== dem-sweep: attempt " + std::to_string(attempt) + ":";
+    std::string header = "=== dem-sweep: attempt " + std::to_string(c.attempt) + ":";
     for (const auto& a : args) header += " " + a;
     header += " ===\n";
     if (::write(fd, header.data(), header.size()) < 0) {
@@ -371,7 +367,7 @@ class Runner {
     u.run();
     Worker w;
     w.hash = hash;
-    w.scene_json = scene_json;
+    w.scene_json = c.scene_json;
     w.run_dir = dir;
     w.resumed = resume;
     live_[pid] = std::move(w);
@@ -485,6 +481,7 @@ class Runner {
   std::string dem_run_;
   CampaignDb& db_;
   std::string host_;
+  std::size_t claimed_ = 0;  // by the latest claim
   int workers_ = 1, threads_ = 1;
   fs::path runs_root_;
   bool tty_ = false;
@@ -595,6 +592,19 @@ std::size_t requeue_failed(CampaignDb& db, long long campaign) {
                                     "WHERE state = 'failed' AND ")
                                .c_str());
   u.bind(1, campaign);
+  u.run();
+  const auto n = static_cast<std::size_t>(sqlite3_changes(db.handle()));
+  t.commit();
+  return n;
+}
+
+std::size_t requeue_host(CampaignDb& db, long long campaign, const std::string& host) {
+  Transaction t(db);
+  Statement u(db.handle(), in_scope("UPDATE jobs SET state = 'pending', pid = NULL, "
+                                    "attempts = max(attempts - 1, 0) WHERE state = 'running' "
+                                    "AND slurm_job IS NULL AND host = ?2 AND ")
+                               .c_str());
+  u.bind(1, campaign).bind(2, host);
   u.run();
   const auto n = static_cast<std::size_t>(sqlite3_changes(db.handle()));
   t.commit();

@@ -67,6 +67,10 @@ int stop_signal();
 // attempts 0. Returns how many.
 std::size_t requeue_failed(CampaignDb& db, long long campaign);
 
+// dem-sweep retry --host H: jobs a runner on host H left running (outside Slurm) back to
+// pending, their claim undone. Only with no runner holding the lock. Returns how many.
+std::size_t requeue_host(CampaignDb& db, long long campaign, const std::string& host);
+
 // dem-sweep cancel: pending and running jobs of the campaign become cancelled. Returns
 // how many.
 std::size_t cancel_campaign(CampaignDb& db, long long campaign);

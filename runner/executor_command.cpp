@@ -7,6 +7,7 @@
 
 #include "campaign_db.hpp"
 #include "executor.hpp"
+#include "runner_lock.hpp"
 #include "slurm_executor.hpp"
 
 namespace {
@@ -69,12 +70,28 @@ void add_run_commands(CLI::App& app) {
   retry->add_option("--db", *db_path, "campaign database")->required();
   retry->add_option("--campaign", *campaign, "only this campaign's jobs (default: all)")
       ->check(CLI::PositiveNumber);
-  retry->callback([db_path, campaign] {
+  auto host = std::make_shared<std::string>();
+  retry->add_option("--host", *host,
+                    "instead: the jobs a runner on this host left running (its workers are "
+                    "gone) back to pending; refused while a runner holds the database");
+  retry->callback([db_path, campaign, host] {
     std::exit(guarded([&] {
+      RunnerLock lock;  // --host only: no runner may be using the jobs it releases
+      long holder = 0;
+      if (!host->empty() && !lock.acquire(*db_path, &holder)) {
+        std::cerr << "error: a runner (pid " << holder << ") is using " << *db_path
+                  << "; --host releases jobs only while none is\n";
+        return 1;
+      }
       CampaignDb db = CampaignDb::open(*db_path);
       if (*campaign != 0 && !campaign_exists(db, *campaign)) {
         std::cerr << "error: --campaign " << *campaign << ": no such campaign\n";
         return 2;
+      }
+      if (!host->empty()) {
+        std::cout << requeue_host(db, *campaign, *host) << " jobs of host " << *host
+                  << " queued again\n";
+        return 0;
       }
       std::cout << requeue_failed(db, *campaign) << " failed jobs queued again\n";
       return 0;

@@ -8,6 +8,7 @@
 
 #include "campaign_db.hpp"
 #include "gransweep/run_outputs.hpp"
+#include "results_view.hpp"
 
 namespace gransweep::runner {
 namespace {
@@ -84,7 +85,7 @@ void ingest_summary(CampaignDb& db, const std::string& job_hash, const std::stri
   std::string cols, marks;
   const std::vector<std::string> columns = result_columns(db);
   for (const std::string& c : columns) {
-    cols += (cols.empty() ? "" : ", ") + c;
+    cols += (cols.empty() ? "" : ", ") + sql_identifier(c);  // names from the file's schema
     marks += marks.empty() ? "?" : ", ?";
   }
   nlohmann::json scene = nlohmann::json::parse(scene_json, nullptr, /*allow_exceptions=*/false);

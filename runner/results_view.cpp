@@ -30,13 +30,22 @@ std::vector<std::string> first_column(sqlite3* db, const char* sql) {
   return out;
 }
 
+// Runs exactly one statement: the view's SQL is built from names found in the database,
+// so a quoting mistake must not be able to smuggle in a second statement.
 void exec(sqlite3* db, const std::string& sql) {
-  char* message = nullptr;
-  if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
-    std::string text = message ? message : sqlite3_errmsg(db);
-    sqlite3_free(message);
-    throw DbError("SQL error: " + text);
+  sqlite3_stmt* stmt = nullptr;
+  const char* tail = nullptr;
+  if (sqlite3_prepare_v2(db, sql.c_str(), static_cast<int>(sql.size()), &stmt, &tail) !=
+      SQLITE_OK) {
+    throw DbError("SQL error: " + std::string(sqlite3_errmsg(db)));
   }
+  const bool single =
+      tail == nullptr || std::string(tail).find_first_not_of(" \n\t;") == std::string::npos;
+  const int rc = single ? sqlite3_step(stmt) : SQLITE_MISUSE;
+  const std::string message = sqlite3_errmsg(db);
+  sqlite3_finalize(stmt);
+  if (!single) throw DbError("SQL error: more than one statement in \"" + sql.substr(0, 80) + "\"");
+  if (rc != SQLITE_DONE && rc != SQLITE_ROW) throw DbError("SQL error: " + message);
 }
 
 // The SQL expression reading a pointer's value from c.params_json. SQLite's JSON path
@@ -131,8 +140,8 @@ void refresh_results_view(sqlite3* db) {
   const bool own_transaction = sqlite3_get_autocommit(db) != 0;
   if (own_transaction) exec(db, "BEGIN IMMEDIATE");
   try {
-    exec(db, "DROP VIEW IF EXISTS results_by_params;\nCREATE VIEW results_by_params AS\n" +
-                 results_view_select(db) + ";");
+    exec(db, "DROP VIEW IF EXISTS results_by_params");
+    exec(db, "CREATE VIEW results_by_params AS\n" + results_view_select(db));
     if (own_transaction) exec(db, "COMMIT");
   } catch (...) {
     if (own_transaction) sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);

@@ -7,6 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "campaign_db.hpp"
+#include "gransweep/summary.hpp"
+
 namespace gransweep::runner {
 
 namespace fs = std::filesystem;
@@ -71,6 +74,78 @@ std::string run_scene_text(const std::string& scene_json, bool specimen_job,
     }
   }
   return scene.dump(2) + "\n";
+}
+
+namespace {
+
+// True when the directory's scene.json holds the same JSON as `expected` (dem-run rewrites
+// the file of a shear run, so the text may differ while the scene is the same).
+bool holds_scene(const fs::path& dir, const std::string& expected) {
+  std::ifstream in(dir / "scene.json", std::ios::binary);
+  if (!in) return false;
+  const nlohmann::json there = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  return !there.is_discarded() && there == nlohmann::json::parse(expected);
+}
+
+}  // namespace
+
+RunDirPlan plan_run_dir(const fs::path& runs_root, const ClaimedJob& job) {
+  RunDirPlan plan;
+  for (const std::string* h : {&job.hash, &job.depends_on}) {
+    if ((h == &job.hash || !h->empty()) && !is_job_hash(*h)) {
+      plan.error = "the database holds an invalid job hash \"" + h->substr(0, 80) +
+                   "\" (64 lower-case hex digits expected); refusing to use it as a path";
+      return plan;
+    }
+  }
+  plan.dir = runs_root / job.hash;
+  std::error_code ec;
+  fs::create_directories(plan.dir, ec);
+  // A run directory must be a real directory inside the runs root, not a symlink to
+  // somewhere else (the runner deletes and writes files in it).
+  if (fs::is_symlink(plan.dir, ec) || !fs::is_directory(fs::symlink_status(plan.dir, ec))) {
+    plan.error =
+        "the run directory " + plan.dir.string() + " is a symlink or not a directory; refusing it";
+    return plan;
+  }
+  remove_partial_files(plan.dir);
+  const std::string specimen_file = job.depends_on.empty()
+                                        ? std::string()
+                                        : (runs_root / job.depends_on / "specimen.h5").string();
+  std::string scene_text;
+  try {
+    scene_text = run_scene_text(job.scene_json, job.specimen_job, specimen_file);
+  } catch (const std::exception& e) {
+    plan.error = std::string("the database holds a job scene that is not JSON: ") + e.what();
+    return plan;
+  }
+  if (holds_scene(plan.dir, scene_text)) {
+    if (fs::exists(plan.dir / "summary.json")) {
+      try {
+        plan.summary = read_summary(plan.dir);
+        const auto prov = plan.summary.json.find("provenance");
+        if (prov != plan.summary.json.end() && prov->is_object() &&
+            prov->value("code_version", "") == code_version()) {
+          plan.kind = RunDirPlan::kIngest;
+          return plan;
+        }
+      } catch (const SummaryError&) {
+      }
+    } else if (fs::exists(plan.dir / "checkpoint.h5")) {
+      plan.kind = RunDirPlan::kResume;
+      return plan;
+    }
+  }
+  plan.summary = {};
+  for (const char* stale : {"summary.json", "checkpoint.h5"}) fs::remove(plan.dir / stale, ec);
+  try {
+    write_file_atomically((plan.dir / "scene.json").string(), scene_text);
+  } catch (const std::exception& e) {
+    plan.error = std::string("cannot write scene.json: ") + e.what();
+    return plan;
+  }
+  plan.kind = RunDirPlan::kFresh;
+  return plan;
 }
 
 }  // namespace gransweep::runner

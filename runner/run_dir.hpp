@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <string>
 
+#include "ingest.hpp"
+#include "job_queue.hpp"
+
 namespace gransweep::runner {
 
 // 64 lower-case hex digits: a job hash, safe as a path component.
@@ -28,5 +31,23 @@ std::string log_tail(const std::filesystem::path& log, std::size_t lines = 20);
 // specimen.h5 as its specimen.file (specimen_file, absolute).
 std::string run_scene_text(const std::string& scene_json, bool specimen_job,
                            const std::string& specimen_file);
+
+// What a claimed job's run directory is used for, after checking it against the job.
+struct RunDirPlan {
+  enum Kind { kFailed, kIngest, kResume, kFresh };
+  Kind kind = kFailed;
+  std::filesystem::path dir;  // runs_root/<hash>
+  std::string error;          // kFailed: why the job fails
+  RunSummary summary;         // kIngest: the result already there
+};
+
+// Prepares runs_root/<hash> for a claimed job. Refuses a hash (or depends_on) that is not
+// 64 hex digits, since it becomes a path, and a run directory that is a symlink. Removes
+// the temporary files of a killed attempt. A summary.json (of this code version) or a
+// checkpoint.h5 already there is used only if the directory's scene.json is this job's
+// scene: the runner died after its worker finished, or mid-run. Anything else there is
+// stale (another scene, another version, unreadable): it is removed and the job's
+// scene.json written for a fresh start.
+RunDirPlan plan_run_dir(const std::filesystem::path& runs_root, const ClaimedJob& job);
 
 }  // namespace gransweep::runner

@@ -270,53 +270,19 @@ class SlurmRunner {
   // Prepares a claimed job's run directory; returns its task line ("run DIR"), or empty
   // when the job needed no task (ingested from an earlier result, or failed).
   std::string prepare(const ClaimedJob& c) {
-    for (const std::string* h : {&c.hash, &c.depends_on}) {
-      if ((h == &c.hash || !h->empty()) && !is_job_hash(*h)) {
-        mark_job(db_, c.hash, "failed", std::nullopt,
-                 "the database holds an invalid job hash \"" + h->substr(0, 80) +
-                     "\" (64 lower-case hex digits expected); refusing to use it as a path");
-        return {};
-      }
+    const RunDirPlan plan = plan_run_dir(runs_root_, c);
+    if (plan.kind == RunDirPlan::kFailed) {
+      mark_job(db_, c.hash, "failed", std::nullopt, plan.error);
+      return {};
     }
-    const fs::path dir = runs_root_ / c.hash;
+    if (plan.kind == RunDirPlan::kIngest) {
+      ingest_summary(db_, c.hash, c.scene_json, plan.summary);
+      return {};
+    }
     std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (fs::is_symlink(dir, ec) || !fs::is_directory(fs::symlink_status(dir, ec))) {
-      mark_job(db_, c.hash, "failed", std::nullopt,
-               "the run directory " + dir.string() + " is a symlink or not a directory");
-      return {};
-    }
-    remove_partial_files(dir);
-    fs::remove(dir / kExitFile, ec);
-    if (fs::exists(dir / "summary.json")) {
-      try {
-        RunSummary s = read_summary(dir);
-        const auto prov = s.json.find("provenance");
-        if (prov != s.json.end() && prov->is_object() &&
-            prov->value("code_version", "") == code_version()) {
-          ingest_summary(db_, c.hash, c.scene_json, s);
-          return {};
-        }
-      } catch (const SummaryError&) {
-      }
-      fs::remove(dir / "summary.json", ec);
-      fs::remove(dir / "checkpoint.h5", ec);
-    }
-    if (fs::exists(dir / "checkpoint.h5") && fs::exists(dir / "scene.json")) {
-      return "resume " + dir.string();
-    }
-    try {
-      const std::string specimen_file = c.depends_on.empty()
-                                            ? std::string()
-                                            : (runs_root_ / c.depends_on / "specimen.h5").string();
-      write_file_atomically((dir / "scene.json").string(),
-                            run_scene_text(c.scene_json, c.specimen_job, specimen_file));
-    } catch (const std::exception& e) {
-      mark_job(db_, c.hash, "failed", std::nullopt,
-               std::string("cannot write scene.json: ") + e.what());
-      return {};
-    }
-    return (c.specimen_job ? "prepare " : "run ") + dir.string();
+    fs::remove(plan.dir / kExitFile, ec);  // of an earlier attempt
+    if (plan.kind == RunDirPlan::kResume) return "resume " + plan.dir.string();
+    return (c.specimen_job ? "prepare " : "run ") + plan.dir.string();
   }
 
   // Claims and submits what is claimable, one array per at most max_array_ jobs. False

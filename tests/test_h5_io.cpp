@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstring>
 #include <filesystem>
@@ -343,6 +344,49 @@ TEST_F(H5IoTest, SnapshotHasH5AndXdmfSidecar) {
   EXPECT_NE(ctext.find(">snap_0001.h5:/positions<"), std::string::npos) << ctext;
   EXPECT_NE(ctext.find(">snap_0002.h5:/positions<"), std::string::npos) << ctext;
   EXPECT_NE(ctext.find("<Time Value=\"0.0030000000000000001\"/>"), std::string::npos) << ctext;
+}
+
+// A specimen file from elsewhere cannot make the reader allocate without bound: the
+// particle and contact counts are checked from the dataset extents before any read.
+// (The datasets are chunked and never written, so the files stay tiny.)
+TEST_F(H5IoTest, OversizedSpecimenIsRefusedBeforeReading) {
+  const auto replace_with_unwritten = [](const std::string& file, const std::string& group,
+                                         const std::string& name, hsize_t rows, hsize_t cols,
+                                         const H5::PredType& type) {
+    H5::H5File f(file, H5F_ACC_RDWR);
+    H5::Group g = f.openGroup(group);
+    g.unlink(name);
+    const hsize_t dims[2] = {rows, cols}, chunk[2] = {std::min<hsize_t>(rows, 1024), cols};
+    H5::DSetCreatPropList plist;
+    plist.setChunk(cols > 1 ? 2 : 1, chunk);
+    g.createDataSet(name, type, H5::DataSpace(cols > 1 ? 2 : 1, dims), plist);
+  };
+  const auto refusal = [](const std::string& file) {
+    try {
+      read_specimen(file);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  const std::string particles = path("many-particles.h5");
+  write_specimen(particles, make_state(), json::object());
+  replace_with_unwritten(particles, "/system/particles", "x", 2000001, 3, H5::PredType::IEEE_F64LE);
+  EXPECT_LT(fs::file_size(particles), 1u << 20);
+  const std::string too_many_particles = refusal(particles);
+  EXPECT_NE(too_many_particles.find("/system/particles/x: 2000001 particles, above the limit of "
+                                    "2000000"),
+            std::string::npos)
+      << too_many_particles;
+
+  const std::string contacts = path("many-contacts.h5");
+  write_specimen(contacts, make_state(4), json::object());
+  replace_with_unwritten(contacts, "/system/contacts", "i", 4 * 64 + 1, 1, H5::PredType::STD_I32LE);
+  const std::string too_many_contacts = refusal(contacts);
+  EXPECT_NE(too_many_contacts.find("257 contacts for 4 particles, above the limit of 64 per "
+                                   "particle"),
+            std::string::npos)
+      << too_many_contacts;
 }
 
 }  // namespace

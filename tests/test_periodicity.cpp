@@ -45,6 +45,25 @@ void expect_same_ledger(const EnergyLedger& a, const EnergyLedger& b, double tol
   EXPECT_NEAR(a.damped(), b.damped(), tol * scale);
 }
 
+// Box::wrap always lands in [0, L), also at the round-off ends: just below L (where
+// x / L == 1 and x - L * 1 would be a tiny negative) and just below 0.
+TEST(Periodicity, WrapStaysInsideTheBoxAtRoundOffEnds) {
+  Box box;
+  box.size = Vec3(1.1e-3, 3.0, 0.7);
+  for (int k = 0; k < 3; ++k) {
+    const double L = box.size[k];
+    for (double x : {std::nextafter(L, 0.0), std::nextafter(std::nextafter(L, 0.0), 0.0), L, -0.0,
+                     std::nextafter(0.0, -1.0), -1e-300, -L, std::nextafter(-L, 0.0),
+                     std::nextafter(2 * L, 0.0), 7.5 * L, -1e6 * L}) {
+      Vec3 p(0.5 * box.size[0], 0.5 * box.size[1], 0.5 * box.size[2]);
+      p[k] = x;
+      box.wrap(p);
+      EXPECT_GE(p[k], 0.0) << "axis " << k << ", x = " << x;
+      EXPECT_LT(p[k], L) << "axis " << k << ", x = " << x;
+    }
+  }
+}
+
 TEST(Periodicity, ContactAcrossAFaceActsAsInside) {
   const double side = 2e-3;
   System inside = pair_system(Vec3(1e-3, 1e-3, 1e-3), Vec3::Zero(), 1.0, side);

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "gransweep/run_limits.hpp"
 #include "gransweep/summary.hpp"  // write_file_atomically, for the .xmf text
 
 namespace gransweep {
@@ -416,6 +418,9 @@ template <class R>
 R read_h5(const std::string& path, const std::string& what,
           const std::function<R(const H5::Group&)>& read) {
   H5::Exception::dontPrint();
+  // Filter plugins are code: an inherited HDF5_PLUGIN_PATH must not load any while a
+  // specimen file from elsewhere is read (gransweep writes no filtered datasets).
+  H5PLset_loading_state(0);
   if (!fs::exists(path)) throw std::runtime_error(what + " " + path + ": no such file");
   std::unique_ptr<H5::H5File> f;
   try {
@@ -551,6 +556,13 @@ SystemState read_system_state(const H5::Group& g) {
   for (int k = 0; k < 3; ++k) s.box.periodic[k] = periodic[k] != 0;
 
   const H5::Group pg = open("particles");
+  // A file from elsewhere must not make the reader allocate without bound.
+  const std::size_t particles = dataset_rows(pg, "x");
+  if (particles > static_cast<std::size_t>(kMaxShearParticles)) {
+    throw std::runtime_error("dataset " + child_path(pg, "x") + ": " + std::to_string(particles) +
+                             " particles, above the limit of " +
+                             std::to_string(kMaxShearParticles));
+  }
   Particles& p = s.particles;
   p.x = read_vec3s(pg, "x");
   const auto n = static_cast<long long>(p.x.size());
@@ -572,6 +584,13 @@ SystemState read_system_state(const H5::Group& g) {
   s.x_at_build = read_vec3s(g, "x_at_build");
 
   const H5::Group cg = open("contacts");
+  const std::size_t contacts = dataset_rows(cg, "i");
+  if (contacts > static_cast<std::size_t>(kMaxContactsPerParticle) * std::max<std::size_t>(n, 1)) {
+    throw std::runtime_error("dataset " + child_path(cg, "i") + ": " + std::to_string(contacts) +
+                             " contacts for " + std::to_string(n) +
+                             " particles, above the limit of " +
+                             std::to_string(kMaxContactsPerParticle) + " per particle");
+  }
   const std::vector<std::int32_t> ci = read_array<std::int32_t>(cg, "i", 0);
   const auto nc = static_cast<long long>(ci.size());
   const std::vector<std::int32_t> cj = read_array<std::int32_t>(cg, "j", 0, nc);

@@ -295,9 +295,6 @@ void check_output_volume(const Scene& s, long long particles, double travelled, 
   }
 }
 
-// Largest number of particles a simple_shear specimen may have after scaling.
-constexpr long long kMaxShearParticles = 2000000;
-
 // The checks of a simple_shear scene that involve several values, one line per problem.
 std::vector<std::string> check_shear(const Scene& s) {
   std::vector<std::string> errors;

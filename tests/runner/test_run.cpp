@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -221,6 +222,78 @@ TEST(DemSweepRun, FreeCampaignWithTwoWorkers) {
   r = dem_sweep("run --db " + quoted(db.string()) + " --quiet", dir.path());
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE attempts = 1"), 6);
+}
+
+// A run directory whose summary.json and scene.json belong to another scene (copied in,
+// or left by another database) is not taken as the job's result: the job runs again.
+TEST(DemSweepRun, ResultOfAnotherSceneInTheRunDirIsNotIngested) {
+  ScratchDir dir;
+  const fs::path db = dir / "c.db";
+  submit(write_spec(dir, "two", free_base(), {{"/contact/mu_p", {0.1, 0.5}}}), db, dir);
+  auto r = dem_sweep("run --db " + quoted(db.string()) + " --quiet", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  Db d(db);
+  const auto before = results_by_hash(d);
+  const auto hashes = d.rows("SELECT hash FROM jobs ORDER BY hash");
+  ASSERT_EQ(hashes.size(), 2u);
+  const std::string a = hashes[0][0], b = hashes[1][0];
+  ASSERT_NE(before.at(a), before.at(b));
+  for (const char* f : {"summary.json", "scene.json"}) {
+    fs::copy_file(runs_dir(db) / a / f, runs_dir(db) / b / f, fs::copy_options::overwrite_existing);
+  }
+  d.rows("DELETE FROM results WHERE job_hash = '" + b + "'");
+  d.rows("DELETE FROM provenance WHERE job_hash = '" + b + "'");
+  d.rows("UPDATE jobs SET state = 'running', pid = NULL WHERE hash = '" + b + "'");
+  r = dem_sweep("run --db " + quoted(db.string()) + " --quiet", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(results_by_hash(d), before);  // b's own result, not a's
+  const std::string log = read_file(runs_dir(db) / b / "worker.log");
+  EXPECT_NE(log.find("=== dem-sweep: attempt"), log.rfind("=== dem-sweep: attempt")) << log;
+  EXPECT_EQ(json::parse(read_file(runs_dir(db) / b / "scene.json")),
+            json::parse(d.text("SELECT scene_json FROM jobs WHERE hash = '" + b + "'")));
+}
+
+// Jobs another host's runner left running are not run twice from here: the runner warns,
+// leaves them, and finishes the rest; `retry --host` releases them, never while a runner
+// holds the database.
+TEST(DemSweepRun, JobsRunningOnAnotherHostAreLeftUntilReleased) {
+  ScratchDir dir;
+  const fs::path db = dir / "c.db";
+  submit(write_spec(dir, "two", free_base(), {{"/contact/mu_p", {0.1, 0.5}}}), db, dir);
+  Db d(db);
+  const std::string held = d.text("SELECT hash FROM jobs ORDER BY hash LIMIT 1");
+  d.rows(
+      "UPDATE jobs SET state = 'running', attempts = 1, pid = 4242, host = 'node-b' "
+      "WHERE hash = '" +
+      held + "'");
+  auto r = dem_sweep("run --db " + quoted(db.string()) + " --quiet", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: 1 job is marked running on host node-b"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("retry --db " + db.string() + " --host node-b"), std::string::npos) << r.err;
+  EXPECT_EQ(d.text("SELECT state || ' ' || host FROM jobs WHERE hash = '" + held + "'"),
+            "running node-b");
+  EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE state = 'done'"), 1);
+
+  // Refused while a runner holds the lock (flock(1) plays that runner).
+  r = dem_sweep("retry --db " + quoted(db.string()) + " --host node-b", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "1 jobs of host node-b queued again\n");
+  d.rows("UPDATE jobs SET state = 'running', host = 'node-b' WHERE hash = '" + held + "'");
+  const std::string lock = db.string() + ".runner.lock";
+  const int locked =
+      std::system(("flock -n " + quoted(lock) + " " + DEM_SWEEP_PATH + " retry --db " +
+                   quoted(db.string()) + " --host node-b >/dev/null 2>&1")
+                      .c_str());
+  EXPECT_EQ(WEXITSTATUS(locked), 1);
+  EXPECT_EQ(d.text("SELECT state FROM jobs WHERE hash = '" + held + "'"), "running");
+  r = dem_sweep("retry --db " + quoted(db.string()) + " --host node-b", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = dem_sweep("run --db " + quoted(db.string()) + " --quiet", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_EQ(d.text("SELECT state || ' ' || attempts FROM jobs WHERE hash = '" + held + "'"),
+            "done 1");
 }
 
 // The shear path: checkpoints every minute in the worker's scene, mu and energy columns

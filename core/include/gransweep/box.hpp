@@ -31,7 +31,10 @@ struct Box {
     for (int k = 0; k < 3; ++k) {
       if (!periodic[k]) continue;
       x[k] -= size[k] * std::floor(x[k] / size[k]);
-      if (x[k] >= size[k]) x[k] -= size[k];  // floor can leave x == L by round-off
+      // Round-off at the ends: x just below L has x / L == 1, which leaves a tiny
+      // negative x (exactly so with FMA); x just below 0 comes back as x == L.
+      if (x[k] < 0) x[k] += size[k];
+      if (x[k] >= size[k]) x[k] -= size[k];
     }
   }
 

@@ -15,6 +15,12 @@ constexpr double kMaxSeriesSamples = 1e6;
 // kSnapshotBytesPerParticle (measured: 165 B for the paper's 17,500-sphere snapshots).
 constexpr double kMaxSnapshotBytes = 16.0 * (1ull << 30);
 constexpr double kSnapshotBytesPerParticle = 170;
+// Particles of a simple_shear specimen, generated or read from a file (the paper's has
+// 17,500; 2e6 need about 2 GB of memory).
+constexpr long long kMaxShearParticles = 2000000;
+// Contact records per particle in a specimen or checkpoint file (a dense packing has
+// about 6 contacts, and a record exists only while two spheres touch or keep history).
+constexpr long long kMaxContactsPerParticle = 64;
 // Particles whose final state summary.json may list (about 250 bytes of JSON each).
 constexpr long long kMaxFinalStateParticles = 100000;
 
