@@ -10,8 +10,10 @@
 #include <sstream>
 
 #include "gransweep/json_schema.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
+using gransweep::testing::ScratchDir;
 
 namespace {
 
@@ -25,14 +27,6 @@ std::string read_file(const fs::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("gransweep-cli-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
 }
 
 Outcome dem_run(const std::string& args, const fs::path& work) {
@@ -54,7 +48,8 @@ nlohmann::json pair_scene() {
 }
 
 TEST(DemRunCli, RunsTheExampleSceneAndWritesAValidSummary) {
-  const fs::path dir = fresh_dir("ok");
+  const ScratchDir scratch("cli");
+  const fs::path& dir = scratch.path();
   const Outcome o =
       dem_run((fs::path(GRANSWEEP_SOURCE_DIR) / "sweeps/scenes/free-pair.json").string() +
                   " --out " + (dir / "run").string() + " --threads 1 --quiet",
@@ -79,7 +74,8 @@ TEST(DemRunCli, RunsTheExampleSceneAndWritesAValidSummary) {
 }
 
 TEST(DemRunCli, BadSceneExitsTwoWithOneLinePerErrorNamingThePointer) {
-  const fs::path dir = fresh_dir("bad");
+  const ScratchDir scratch("cli");
+  const fs::path& dir = scratch.path();
   nlohmann::json scene = pair_scene();
   scene["contact"]["mup"] = 0.4;     // typo: unknown key
   scene["density"] = "heavy";        // wrong type
@@ -94,7 +90,8 @@ TEST(DemRunCli, BadSceneExitsTwoWithOneLinePerErrorNamingThePointer) {
 }
 
 TEST(DemRunCli, DtAboveTheStableStepIsRefused) {
-  const fs::path dir = fresh_dir("dt");
+  const ScratchDir scratch("cli");
+  const fs::path& dir = scratch.path();
   nlohmann::json scene = pair_scene();
   scene["time"] = {{"duration", 1e-4}, {"dt", 1e-6}};
   const Outcome o =
@@ -106,7 +103,8 @@ TEST(DemRunCli, DtAboveTheStableStepIsRefused) {
 
 // A run of more than kMaxRunSteps steps is refused before it starts (run_limits.hpp).
 TEST(DemRunCli, RunLongerThanTheStepCapIsRefused) {
-  const fs::path dir = fresh_dir("steps");
+  const ScratchDir scratch("cli");
+  const fs::path& dir = scratch.path();
   nlohmann::json scene = pair_scene();
   scene["time"] = {{"duration", 1e3}};  // ~1e11 steps of ~1e-8 s
   const Outcome o =
@@ -118,7 +116,8 @@ TEST(DemRunCli, RunLongerThanTheStepCapIsRefused) {
 }
 
 TEST(DemRunCli, ViolentImpactStopsWithExitThreeNamingStepAndParticles) {
-  const fs::path dir = fresh_dir("violent");
+  const ScratchDir scratch("cli");
+  const fs::path& dir = scratch.path();
   nlohmann::json scene = pair_scene();
   scene["particles"][0]["v"] = {400.0, 0.0, 0.0};
   const Outcome o =
@@ -130,14 +129,16 @@ TEST(DemRunCli, ViolentImpactStopsWithExitThreeNamingStepAndParticles) {
 }
 
 TEST(DemRunCli, MissingOutOptionIsAUsageError) {
-  const fs::path dir = fresh_dir("usage");
+  const ScratchDir scratch("cli");
+  const fs::path& dir = scratch.path();
   const Outcome o = dem_run(write_scene(dir, pair_scene()).string(), dir);
   EXPECT_EQ(o.exit_code, 2);
   EXPECT_NE(o.err.find("--out"), std::string::npos) << o.err;
 }
 
 TEST(DemRunCli, UnreadableSceneFileIsInvalidInput) {
-  const fs::path dir = fresh_dir("missing");
+  const ScratchDir scratch("cli");
+  const fs::path& dir = scratch.path();
   const Outcome o = dem_run((dir / "nope.json").string() + " --out " + (dir / "run").string(), dir);
   EXPECT_EQ(o.exit_code, 2);
   EXPECT_NE(o.err.find("nope.json"), std::string::npos) << o.err;
@@ -148,7 +149,8 @@ TEST(DemRunCli, UnreadableSceneFileIsInvalidInput) {
 namespace {
 
 TEST(DemRunCli, PrepareOnlyWritesTheSpecimenAndASpecimenSummary) {
-  const fs::path dir = fresh_dir("prepare");
+  const ScratchDir scratch("cli");
+  const fs::path& dir = scratch.path();
   const nlohmann::json scene = {{"kind", "simple_shear"},
                                 {"specimen", {{"scale", 0.03}}},
                                 {"numerics", {{"rotational_inertia_scale", 100}}}};
@@ -183,7 +185,8 @@ TEST(DemRunCli, PrepareOnlyWritesTheSpecimenAndASpecimenSummary) {
 
 // A specimen file that does not exist is invalid input (exit 2), named by its pointer.
 TEST(DemRunCli, MissingSpecimenFileExitsTwoNamingThePointer) {
-  const fs::path dir = fresh_dir("nospecimen");
+  const ScratchDir scratch("cli");
+  const fs::path& dir = scratch.path();
   const nlohmann::json scene = {{"kind", "simple_shear"},
                                 {"specimen", {{"scale", 0.03}, {"file", "nope.h5"}}}};
   const Outcome o = dem_run(
@@ -196,7 +199,8 @@ TEST(DemRunCli, MissingSpecimenFileExitsTwoNamingThePointer) {
 // A preparation that cannot settle within max_steps is final (exit 3, which dem-sweep does
 // not retry), and the message names the criteria and the scene keys that set them.
 TEST(DemRunCli, PreparationThatDoesNotSettleExitsThreeNamingTheKeys) {
-  const fs::path dir = fresh_dir("unsettled");
+  const ScratchDir scratch("cli");
+  const fs::path& dir = scratch.path();
   const nlohmann::json scene = {
       {"kind", "simple_shear"},
       {"specimen", {{"scale", 0.03}, {"preparation", {{"max_steps", 50}}}}},

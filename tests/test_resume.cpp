@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dem_run_process.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -22,9 +23,8 @@ using gransweep::testing::spawn_dem_run;
 using gransweep::testing::wait_exit;
 
 TEST(Resume, SigkillThenResumeGivesTheBitwiseSameRun) {
-  const fs::path dir = fs::temp_directory_path() / ("gransweep-resume-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const gransweep::testing::ScratchDir scratch("resume");
+  const fs::path& dir = scratch.path();
   const nlohmann::json scene = {
       {"kind", "simple_shear"},
       {"specimen", {{"scale", 0.03}, {"seed", 5}}},

@@ -14,6 +14,7 @@
 #include "gransweep/json_schema.hpp"
 #include "gransweep/scene.hpp"
 #include "gransweep/shear_run.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -29,13 +30,8 @@ nlohmann::json base_scene() {
 }
 
 fs::path work_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("gransweep-shear-" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
+  static const gransweep::testing::ScratchDir dir("shear");  // removed at exit
+  return dir.path();
 }
 
 nlohmann::json run(const std::string& name, const nlohmann::json& scene_json) {

@@ -23,3 +23,4 @@ add_dependencies(gransweep_runner_tests dem-run)
 # Shared specimen jobs: one preparation for the shear jobs that prepare the same specimen.
 target_sources(gransweep_runner_tests PRIVATE test_shared_specimen.cpp)
 target_compile_definitions(gransweep_runner_tests PRIVATE DEM_RUN_PATH="$<TARGET_FILE:dem-run>")
+target_include_directories(gransweep_runner_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)

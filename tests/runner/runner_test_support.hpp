@@ -14,33 +14,17 @@
 #include <string>
 #include <vector>
 
+#include "scratch_dir.hpp"
+
 namespace runner_test {
 
 namespace fs = std::filesystem;
 
 // A fresh directory per test, removed afterwards.
-class ScratchDir {
+// Named gransweep-runner-<suite>-<test>-<pid>.
+class ScratchDir : public gransweep::testing::ScratchDir {
  public:
-  ScratchDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("gransweep-runner-") + info->test_suite_name() + "-" +
-                       info->name() + "-" + std::to_string(::getpid());
-    for (char& c : name) {
-      if (c == '/') c = '_';
-    }
-    path_ = fs::temp_directory_path() / name;
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
+  ScratchDir() : gransweep::testing::ScratchDir("runner") {}
 };
 
 inline void write_file(const fs::path& path, const std::string& text) {

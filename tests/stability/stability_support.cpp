@@ -14,26 +14,6 @@
 
 namespace gransweep::testing {
 
-ScratchDir::ScratchDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = std::string("gransweep-stability-") + info->test_suite_name() + "-" +
-                     info->name() + "-" + std::to_string(::getpid());
-  for (char& c : name)
-    if (c == '/') c = '_';
-  path_ = fs::temp_directory_path() / name;
-  fs::remove_all(path_);
-  fs::create_directories(path_);
-}
-
-ScratchDir::~ScratchDir() {
-  if (::testing::Test::HasFailure()) {
-    std::printf("kept %s\n", path_.c_str());
-    return;
-  }
-  std::error_code ec;
-  fs::remove_all(path_, ec);
-}
-
 std::string read_text(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream ss;

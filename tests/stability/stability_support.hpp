@@ -12,26 +12,12 @@
 #include <vector>
 
 #include "dem_run_process.hpp"
+#include "scratch_dir.hpp"
 #include "test_support.hpp"
 
 namespace gransweep::testing {
 
 namespace fs = std::filesystem;
-
-// A fresh directory named after the running test, removed afterwards unless the test
-// failed (then it is kept for a look).
-class ScratchDir {
- public:
-  ScratchDir();
-  ~ScratchDir();
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
 
 std::string read_text(const fs::path& p);
 fs::path write_json(const fs::path& p, const nlohmann::json& j);
