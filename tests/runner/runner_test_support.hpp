@@ -104,6 +104,11 @@ class Db {
     const std::string t = text(sql);
     return t.empty() ? -1 : std::stoll(t);
   }
+  // Runs statements that return nothing (several allowed); a failure fails the test.
+  void exec(const std::string& sql) {
+    EXPECT_EQ(sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+        << sql << ": " << sqlite3_errmsg(db_);
+  }
   double real(const std::string& sql) {
     sqlite3_stmt* s = nullptr;
     EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sql;

@@ -10,6 +10,7 @@
 
 namespace {
 
+using runner_test::Db;
 using runner_test::dem_sweep;
 using runner_test::quoted;
 using runner_test::read_file;
@@ -22,40 +23,6 @@ const char* const kBase = R"({"kind":"simple_shear","specimen":{"scale":0.03}})"
 std::string spec(const std::string& name, const std::string& rest) {
   return std::string(R"({"name":")") + name + R"(","base":)" + kBase + rest + "}";
 }
-
-// A small read-write connection for checks and for playing the part of a runner.
-class Db {
- public:
-  explicit Db(const fs::path& path) {
-    EXPECT_EQ(sqlite3_open(path.string().c_str(), &db_), SQLITE_OK);
-    sqlite3_busy_timeout(db_, 5000);
-  }
-  ~Db() { sqlite3_close(db_); }
-  long long scalar(const std::string& sql) {
-    sqlite3_stmt* s = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sql;
-    long long v = -1;
-    if (sqlite3_step(s) == SQLITE_ROW) v = sqlite3_column_int64(s, 0);
-    sqlite3_finalize(s);
-    return v;
-  }
-  std::string text(const std::string& sql) {
-    sqlite3_stmt* s = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sql;
-    std::string v;
-    if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0)) {
-      v = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
-    }
-    sqlite3_finalize(s);
-    return v;
-  }
-  void exec(const std::string& sql) {
-    EXPECT_EQ(sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sql;
-  }
-
- private:
-  sqlite3* db_ = nullptr;
-};
 
 // The job of a campaign whose mu_p is the given value.
 std::string job_with_mu_p(Db& db, const std::string& mu_p) {
