@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -13,6 +14,15 @@
 namespace {
 
 using namespace gransweep::runner;
+
+// Only submit creates a database: retry and cancel given a wrong path say so (exit 2)
+// instead of leaving an empty database file there.
+bool database_exists(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec)) return true;
+  std::cerr << "error: no database at \"" << path << "\" (dem-sweep submit creates one)\n";
+  return false;
+}
 
 template <class F>
 int guarded(F&& body) {
@@ -76,6 +86,7 @@ void add_run_commands(CLI::App& app) {
                     "gone) back to pending; refused while a runner holds the database");
   retry->callback([db_path, campaign, host] {
     std::exit(guarded([&] {
+      if (!database_exists(*db_path)) return 2;
       RunnerLock lock;  // --host only: no runner may be using the jobs it releases
       long holder = 0;
       if (!host->empty() && !lock.acquire(*db_path, &holder)) {
@@ -106,6 +117,7 @@ void add_run_commands(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cancel->callback([db_path, campaign] {
     std::exit(guarded([&] {
+      if (!database_exists(*db_path)) return 2;
       CampaignDb db = CampaignDb::open(*db_path);
       if (!campaign_exists(db, *campaign)) {
         std::cerr << "error: --campaign " << *campaign << ": no such campaign\n";

@@ -241,3 +241,19 @@ TEST(DemSweepStatus, ListsCountsPerCampaign) {
   EXPECT_NE(missing.err.find("no database"), std::string::npos) << missing.err;
   EXPECT_FALSE(fs::exists(dir / "none.db"));
 }
+
+// Only submit creates a database: run, retry and cancel on a wrong path exit 2 and leave
+// no file behind.
+TEST(DemSweepCommands, OnlySubmitCreatesADatabase) {
+  ScratchDir dir;
+  const std::string none = quoted((dir / "none.db").string());
+  for (const std::string& args :
+       {"run --db " + none, "retry --db " + none, "retry --db " + none + " --host h",
+        "cancel --db " + none + " --campaign 1"}) {
+    const auto r = dem_sweep(args, dir.path());
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("no database at"), std::string::npos) << args << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "none.db")) << args;
+    EXPECT_FALSE(fs::exists(dir / "none.db.runner.lock")) << args;
+  }
+}
