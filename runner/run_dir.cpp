@@ -61,8 +61,8 @@ std::string log_tail(const fs::path& log, std::size_t lines) {
 // every minute unless the scene asks for another cadence than the default (10 min). A
 // specimen job's scene is run as it is; a run job with a specimen job gets that job's
 // specimen.h5 as its specimen.file (specimen_file, absolute).
-std::string run_scene_text(const std::string& scene_json, bool specimen_job,
-                           const std::string& specimen_file) {
+nlohmann::json run_scene(const std::string& scene_json, bool specimen_job,
+                         const std::string& specimen_file) {
   nlohmann::json scene = nlohmann::json::parse(scene_json);
   if (!specimen_file.empty()) scene["specimen"]["file"] = specimen_file;
   if (!specimen_job && scene.value("kind", "") == "simple_shear") {
@@ -73,18 +73,18 @@ std::string run_scene_text(const std::string& scene_json, bool specimen_job,
       out["checkpoint_every_minutes"] = 1;
     }
   }
-  return scene.dump(2) + "\n";
+  return scene;
 }
 
 namespace {
 
 // True when the directory's scene.json holds the same JSON as `expected` (dem-run rewrites
 // the file of a shear run, so the text may differ while the scene is the same).
-bool holds_scene(const fs::path& dir, const std::string& expected) {
+bool holds_scene(const fs::path& dir, const nlohmann::json& expected) {
   std::ifstream in(dir / "scene.json", std::ios::binary);
   if (!in) return false;
   const nlohmann::json there = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  return !there.is_discarded() && there == nlohmann::json::parse(expected);
+  return !there.is_discarded() && there == expected;
 }
 
 }  // namespace
@@ -112,14 +112,14 @@ RunDirPlan plan_run_dir(const fs::path& runs_root, const ClaimedJob& job) {
   const std::string specimen_file = job.depends_on.empty()
                                         ? std::string()
                                         : (runs_root / job.depends_on / "specimen.h5").string();
-  std::string scene_text;
+  nlohmann::json scene;
   try {
-    scene_text = run_scene_text(job.scene_json, job.specimen_job, specimen_file);
+    scene = run_scene(job.scene_json, job.specimen_job, specimen_file);
   } catch (const std::exception& e) {
     plan.error = std::string("the database holds a job scene that is not JSON: ") + e.what();
     return plan;
   }
-  if (holds_scene(plan.dir, scene_text)) {
+  if (holds_scene(plan.dir, scene)) {
     if (fs::exists(plan.dir / "summary.json")) {
       try {
         plan.summary = read_summary(plan.dir);
@@ -139,7 +139,7 @@ RunDirPlan plan_run_dir(const fs::path& runs_root, const ClaimedJob& job) {
   plan.summary = {};
   for (const char* stale : {"summary.json", "checkpoint.h5"}) fs::remove(plan.dir / stale, ec);
   try {
-    write_file_atomically((plan.dir / "scene.json").string(), scene_text);
+    write_file_atomically((plan.dir / "scene.json").string(), scene.dump(2) + "\n");
   } catch (const std::exception& e) {
     plan.error = std::string("cannot write scene.json: ") + e.what();
     return plan;

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "ingest.hpp"
@@ -29,8 +30,8 @@ std::string log_tail(const std::filesystem::path& log, std::size_t lines = 20);
 // every minute unless the scene asks for another cadence than the default (10 min). A
 // specimen job's scene is run as it is; a run job with a specimen job gets that job's
 // specimen.h5 as its specimen.file (specimen_file, absolute).
-std::string run_scene_text(const std::string& scene_json, bool specimen_job,
-                           const std::string& specimen_file);
+nlohmann::json run_scene(const std::string& scene_json, bool specimen_job,
+                         const std::string& specimen_file);
 
 // What a claimed job's run directory is used for, after checking it against the job.
 struct RunDirPlan {
