@@ -1,7 +1,8 @@
 // dem-microbench: Google Benchmark micro-benchmarks of the kernel's parts.
 //
-//   ContactLaw/<effects>     one contact evaluation (items/s = contacts per second) over
-//                            a set of loaded contacts, for each composition of effects,
+//   ContactLaw/<effects>     contact evaluations (items/s = contacts per second), in
+//                            packs of SIMD lanes, over a set of loaded contacts, for each
+//                            composition of effects,
 //                            beside ReferenceLaw, a law written without the optional
 //                            effects at all: an effect that is off must cost nothing.
 //   NeighborRebuild          rebuilding the pair list of a dense random packing
@@ -20,86 +21,105 @@ namespace gransweep {
 namespace {
 
 // Loaded contacts in the range of the sheared paper specimen: overlaps of a few um,
-// sliding speeds of mm/s, spins of tens of rad/s.
+// sliding speeds of mm/s, spins of tens of rad/s; in packs of kLanes, as the contact
+// loop hands them to the law (the loop's gathers and scatters are not timed here).
 struct ContactSet {
-  std::vector<PairInput> inputs;
-  std::vector<ContactState> states;
+  std::vector<PairOf<DoubleLanes>> inputs;
+  std::vector<StateOf<DoubleLanes>> states;
   explicit ContactSet(std::size_t n) {
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    for (std::size_t k = 0; k < n; ++k) {
-      PairInput in;
-      in.n = Vec3(u(rng), u(rng), u(rng)).normalized();
-      in.delta = 5e-6 * (1.1 + u(rng));
-      in.ra = 150e-6 + 50e-6 * u(rng);
-      in.rb = 150e-6 + 50e-6 * u(rng);
-      in.mstar = 2e-8;
-      in.va = 1e-3 * Vec3(u(rng), u(rng), u(rng));
-      in.vb = 1e-3 * Vec3(u(rng), u(rng), u(rng));
-      in.wa = 20.0 * Vec3(u(rng), u(rng), u(rng));
-      in.wb = 20.0 * Vec3(u(rng), u(rng), u(rng));
+    const auto lanes = [&](auto value) { return DoubleLanes([&](auto) { return value(); }); };
+    const auto vec = [&](double scale) {
+      return V3<DoubleLanes>{lanes([&] { return scale * u(rng); }),
+                             lanes([&] { return scale * u(rng); }),
+                             lanes([&] { return scale * u(rng); })};
+    };
+    for (std::size_t k = 0; k < n / kLanes; ++k) {
+      PairOf<DoubleLanes> in;
+      in.n = vec(1.0);
+      const DoubleLanes len = lane_sqrt(squared_norm(in.n));
+      in.n = {in.n.x / len, in.n.y / len, in.n.z / len};
+      in.delta = lanes([&] { return 5e-6 * (1.1 + u(rng)); });
+      in.ra = lanes([&] { return 150e-6 + 50e-6 * u(rng); });
+      in.rb = lanes([&] { return 150e-6 + 50e-6 * u(rng); });
+      in.mstar = DoubleLanes(2e-8);
+      in.va = vec(1e-3);
+      in.vb = vec(1e-3);
+      in.wa = vec(20.0);
+      in.wb = vec(20.0);
       inputs.push_back(in);
+      StateOf<DoubleLanes> s;
+      const DoubleLanes zero(0.0);
+      s.touching = s.sliding = zero > zero;
+      s.delta_max = s.delta_prev = s.fn_prev = s.fdn_prev = s.mtw = zero;
+      s.ft = s.mr = s.fdt = V3<DoubleLanes>::zero();
+      states.push_back(s);
     }
-    states.resize(n);
   }
 };
 
 // The law as it would be written if rolling, twisting, damping and the ledger did not
 // exist: the normal spring and the objective tangential spring with its Coulomb limit.
-inline void reference_law(const ContactLaw& law, const PairInput& in, double dt, ContactState& s,
-                          ContactResult& out) {
-  if (in.delta <= 0) {
-    s = ContactState{};
-    return;
-  }
-  if (!s.touching) {
-    s = ContactState{};
-    s.touching = true;
-  }
+template <class T>
+inline void reference_law(const ContactLaw& law, const PairOf<T>& in, double dt_value,
+                          StateOf<T>& s, ResultOf<T>& out) {
   const ContactParams& p = law.p;
-  const Vec3& n = in.n;
-  const double fn = NormalWaltonBraun::force(p.kn, law.ku, in.delta, s.delta_max);
-  const double arm_a_len = in.ra - 0.5 * in.delta, arm_b_len = in.rb - 0.5 * in.delta;
-  const Vec3 w_arm = arm_a_len * in.wa + arm_b_len * in.wb;
-  const Vec3 v = (in.va - in.vb) - w_arm.cross(n);
-  const Vec3 vt = v - v.dot(n) * n;
-  rotate_with_contact(s.ft, n, 0.5 * dt * (in.wa + in.wb).dot(n));
-  s.sliding = update_spring_with_limit(s.ft, vt * dt, p.ks, p.mu_p * fn);
-  const Vec3 n_x_ft = n.cross(s.ft);
-  out.force_a = fn * n + s.ft;
-  out.torque_a = -arm_a_len * n_x_ft;
-  out.torque_b = -arm_b_len * n_x_ft;
-  s.delta_prev = in.delta;
-  s.fn_prev = fn;
+  const T zero(0.0), half(0.5), dt(dt_value);
+  const V3<T>& n = in.n;
+  const MaskOf<T> in_contact = in.delta > zero;
+  const MaskOf<T> fresh = !s.touching;
+  s.delta_max = select(fresh, zero, s.delta_max);
+  s.ft = select(fresh, V3<T>::zero(), s.ft);
+  const T fn = NormalWaltonBraun::force(T(p.kn), T(law.ku), in.delta, s.delta_max);
+  const T arm_a_len = in.ra - half * in.delta, arm_b_len = in.rb - half * in.delta;
+  const V3<T> w_arm = arm_a_len * in.wa + arm_b_len * in.wb;
+  const V3<T> v = (in.va - in.vb) - cross(w_arm, n);
+  const V3<T> vt = v - dot(v, n) * n;
+  rotate_with_contact(s.ft, n, half * dt * dot(in.wa + in.wb, n));
+  s.sliding = update_spring_with_limit(s.ft, vt * dt, T(p.ks), T(p.mu_p) * fn);
+  const V3<T> n_x_ft = cross(n, s.ft);
+  const V3<T> none = V3<T>::zero();
+  out.force_a = select(in_contact, fn * n + s.ft, none);
+  out.torque_a = select(in_contact, -arm_a_len * n_x_ft, none);
+  out.torque_b = select(in_contact, -arm_b_len * n_x_ft, none);
+  s.touching = in_contact;
+  s.sliding = s.sliding && in_contact;
+  s.delta_max = select(in_contact, s.delta_max, zero);
+  s.delta_prev = select(in_contact, in.delta, zero);
+  s.fn_prev = select(in_contact, fn, zero);
+  s.ft = select(in_contact, s.ft, none);
 }
 
 constexpr double kDt = 1e-7;
 
 // Evaluates every contact of the set once per iteration with `law`.
 template <class Law>
-void run_contact_set(benchmark::State& state, Law law_of_one) {
+void run_contact_set(benchmark::State& state, Law law_of_pack) {
   ContactSet set(4096);
   const ContactLaw law{ContactParams{}};
-  double sink = 0;
+  DoubleLanes sink(0.0);
   for (auto _ : state) {
     for (std::size_t k = 0; k < set.inputs.size(); ++k) {
-      ContactResult out;
-      law_of_one(law, set.inputs[k], kDt, set.states[k], out);
-      sink += out.force_a[0] + out.work.total();
+      ResultOf<DoubleLanes> out{};
+      law_of_pack(law, set.inputs[k], kDt, set.states[k], out);
+      sink += out.force_a.x + out.work.normal;
     }
     benchmark::DoNotOptimize(sink);
   }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * set.inputs.size()));
+  state.SetItemsProcessed(
+      static_cast<std::int64_t>(state.iterations() * set.inputs.size() * kLanes));
 }
 
 template <class Fx>
 void ContactLawBench(benchmark::State& state) {
-  run_contact_set(state, [](const ContactLaw& law, const PairInput& in, double dt, ContactState& s,
-                            ContactResult& out) { evaluate_contact<Fx>(law, in, dt, s, out); });
+  run_contact_set(state, [](const ContactLaw& law, const PairOf<DoubleLanes>& in, double dt,
+                            StateOf<DoubleLanes>& s,
+                            ResultOf<DoubleLanes>& out) { contact_law<Fx>(law, in, dt, s, out); });
 }
 
 void ReferenceLaw(benchmark::State& state) {
-  run_contact_set(state, reference_law);
+  run_contact_set(state, reference_law<DoubleLanes>);
 }
 
 // Particles at random in a periodic box at solid fraction ~0.55 (overlaps allowed: the

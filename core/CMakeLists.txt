@@ -10,6 +10,7 @@ add_library(gransweep_core
   src/stable_dt.cpp
   src/neighbor_list.cpp
   src/system.cpp
+  src/system_contacts.cpp
   src/summary.cpp
   src/free_run.cpp
   src/h5_io.cpp

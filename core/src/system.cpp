@@ -8,16 +8,12 @@
 #include <sstream>
 #include <utility>
 
-#include "gransweep/contact_law.hpp"
 #include "gransweep/errors.hpp"
 #include "gransweep/parallel.hpp"
 
 namespace gransweep {
 namespace {
 
-// Particles per chunk of the contact loop (rows of the pair list): the unit of work
-// and of the fixed-order energy sums.
-constexpr std::int64_t kRowChunk = 256;
 constexpr std::size_t kParticleChunk = 1024;
 
 // Adds the time since the last mark to one phase's total (only while timing is on).
@@ -85,22 +81,6 @@ SystemState System::export_state() const {
                      neighbors_.builds(),
                      ledger_,
                      step_};
-}
-
-void System::select_kernel() {
-  // Dispatch once to the instantiation holding exactly the effects this scene uses.
-  using Kernel = void (System::*)(double);
-  static constexpr auto table = []<std::size_t... I>(std::index_sequence<I...>) {
-    return std::array<Kernel, sizeof...(I)>{&System::compute_contacts<
-        Effects<((I >> 4) & 1) != 0, ((I >> 3) & 1) != 0, ((I >> 2) & 1) != 0, ((I >> 1) & 1) != 0>,
-        (I & 1) != 0>...};
-  }
-  (std::make_index_sequence<32>{});
-  const unsigned index = (contact_.rolling_acts() ? 16u : 0u) |
-                         (contact_.twisting_acts() ? 8u : 0u) |
-                         (contact_.damping_acts() ? 4u : 0u) | (config_.energy_ledger ? 2u : 0u) |
-                         (track_virial_ ? 1u : 0u);
-  contact_kernel_ = table[index];
 }
 
 void System::set_virial_tracking(bool on) {
@@ -208,105 +188,6 @@ void System::apply_local_damping() {
       if (P.v[p][k] != 0) P.f[p][k] -= std::copysign(a * std::abs(P.f[p][k]), P.v[p][k]);
       if (P.w[p][k] != 0) P.t[p][k] -= std::copysign(a * std::abs(P.t[p][k]), P.w[p][k]);
     }
-  }
-}
-
-void System::evaluate_contacts(double spring_dt) {
-  (this->*contact_kernel_)(spring_dt);
-}
-
-template <class Fx, bool kVirial>
-void System::compute_contacts(double spring_dt) {
-  auto& contacts = neighbors_.contacts();
-  const auto& row = neighbors_.row_offset();
-  const auto n = static_cast<std::int64_t>(particles_.size());
-  b_loads_.resize(contacts.size());
-  const std::size_t n_chunks = (particles_.size() + kRowChunk - 1) / kRowChunk;
-  chunks_.assign(n_chunks, ChunkSums{});
-  virial_in_chunks_ = kVirial;
-  auto& P = particles_;
-  // What the contact law reads of a particle, in one place: a pair then touches two
-  // cache lines of each particle instead of one in each of five arrays.
-  packed_.resize(particles_.size());
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::int64_t p = 0; p < n; ++p) packed_[p] = {P.x[p], P.r[p], P.v[p], P.m[p], P.w[p]};
-  const PackedParticle* Q = packed_.data();
-  const ContactLaw law(contact_);  // a local copy: stores to contacts cannot alias it
-  const MinImage min_image(box_);
-  const double max_overlap = config_.max_overlap;
-
-  // Rows of particles A in fixed chunks: A's loads are summed here in list order, B's
-  // are left in b_loads_ for gather_loads. No two threads write the same particle.
-#pragma omp parallel for schedule(static) if (contacts.size() > 4 * kParallelMin)
-  for (std::int64_t ch = 0; ch < static_cast<std::int64_t>(n_chunks); ++ch) {
-    ChunkSums sums;
-    const std::int64_t begin = ch * kRowChunk, end = std::min<std::int64_t>(n, begin + kRowChunk);
-    for (std::int64_t i = begin; i < end; ++i) {
-      const PackedParticle& a = Q[i];
-      Vec3 f_i = Vec3::Zero(), t_i = Vec3::Zero();
-      for (std::uint32_t c = row[i]; c < row[i + 1]; ++c) {
-        Contact& k = contacts[c];
-        const PackedParticle& b = Q[k.j];
-        const Vec3 d = min_image(a.x - b.x);
-        const double dist2 = d.squaredNorm();
-        const double sum_r = a.r + b.r;
-        if (dist2 >= sum_r * sum_r && !k.state.touching) {
-          b_loads_[c].force.setZero();
-          b_loads_[c].torque.setZero();
-          continue;
-        }
-        if (dist2 == 0.0) {  // no normal can be defined: report as an unbounded overlap
-          if (sums.worst_contact < 0) {
-            sums.worst_contact = c;
-            sums.worst_ratio = std::numeric_limits<double>::infinity();
-          }
-          continue;
-        }
-        const double inv_dist = 1.0 / std::sqrt(dist2);
-        PairInput in{d * inv_dist,
-                     sum_r - dist2 * inv_dist,
-                     a.r,
-                     b.r,
-                     Fx::damping ? a.m * b.m / (a.m + b.m) : 0.0,
-                     a.v,
-                     b.v,
-                     a.w,
-                     b.w};
-        ContactResult out;
-        evaluate_contact<Fx>(law, in, spring_dt, k.state, out);
-        f_i += out.force_a;
-        t_i += out.torque_a;
-        b_loads_[c].force = -out.force_a;
-        b_loads_[c].torque = out.torque_b;
-        if constexpr (Fx::ledger) {
-          sums.work += out.work;
-          sums.stored += out.stored;
-          sums.damped_normal += out.damped_normal;
-          sums.damped_tangential += out.damped_tangential;
-          sums.normal_loading_work += out.normal_loading_work;
-        }
-        if constexpr (kVirial) sums.virial += d * out.force_a.transpose();
-        const double r_small = std::min(a.r, b.r);
-        if (in.delta > max_overlap * r_small && sums.worst_contact < 0) {
-          sums.worst_contact = c;
-          sums.worst_ratio = in.delta / r_small;
-        }
-      }
-      P.f[i] = f_i;
-      P.t[i] = t_i;
-    }
-    chunks_[ch] = sums;
-  }
-
-  for (const auto& s : chunks_) {
-    if (s.worst_contact < 0) continue;
-    const Contact& k = contacts[s.worst_contact];
-    std::ostringstream msg;
-    msg << "step " << step_ << ": particles " << k.i << " and " << k.j << " overlap by "
-        << s.worst_ratio
-        << " of the smaller radius, beyond numerics.max_overlap = " << config_.max_overlap
-        << " (an impact too violent for the contact stiffness, or dt too large)";
-    throw NumericalFailure(msg.str());
   }
 }
 

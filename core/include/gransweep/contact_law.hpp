@@ -3,17 +3,21 @@
 // template switches: a scene that leaves one out runs an instantiation in which that
 // code does not exist.
 //
+// The law is written once, branch-free, over a number type T (lanes.hpp): T = double
+// evaluates one contact, T = DoubleLanes a pack of contacts side by side (the contact
+// loop), with the same lines.
+//
 // Sign conventions: n points from B to A, delta = R_A + R_B - |x_A - x_B| (> 0 in
 // contact), v = velocity of A's contact point relative to B's. Work increments use the
 // trapezoid rule over the step, 1/2 (F_old + F_new) . (displacement increment), so
 // forces and displacements are paired at matching times (second order in dt).
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 
 #include "gransweep/contact_params.hpp"
 #include "gransweep/contact_state.hpp"
+#include "gransweep/lanes.hpp"
 #include "gransweep/normal_walton_braun.hpp"
 #include "gransweep/objective_rotation.hpp"
 #include "gransweep/spring_with_limit.hpp"
@@ -48,7 +52,200 @@ struct ContactLaw {
   double damping_n, damping_t;  // 2 beta sqrt(K): times sqrt(m*), the damper coefficient
 };
 
-// Geometry and kinematics of one pair at the current step.
+// The history of contacts (ContactState) in T.
+template <class T>
+struct StateOf {
+  MaskOf<T> touching, sliding;
+  T delta_max, delta_prev, fn_prev, fdn_prev, mtw;
+  V3<T> ft, mr, fdt;
+};
+
+// Geometry and kinematics of pairs at the current step.
+template <class T>
+struct PairOf {
+  V3<T> n;       // unit normal, B to A
+  T delta;       // overlap (m); <= 0 means apart
+  T ra, rb;      // radii (m)
+  T mstar;       // reduced mass (kg); only read when damping acts
+  V3<T> va, vb;  // centre velocities at the half step (m/s)
+  V3<T> wa, wb;  // angular velocities at the half step (rad/s)
+};
+
+template <class T>
+struct ModesOf {
+  T normal, tangential, rolling, twisting;
+};
+
+// What the law hands back: loads on both particles and the energy increments of this
+// step, from the same lines that computed the forces. Energies are only written when
+// the ledger is on.
+template <class T>
+struct ResultOf {
+  V3<T> force_a, torque_a, torque_b;   // force on A (B receives -force_a); torques about centres
+  ModesOf<T> work, stored;             // work on the springs this step; spring energy after it
+  T damped_normal, damped_tangential;  // energy taken by the viscous dampers this step
+  T normal_loading_work;               // normal spring work if delta grew (paper eq. 20)
+};
+
+template <class Fx, class T>
+[[gnu::always_inline]] inline void contact_law(const ContactLaw& law, const PairOf<T>& in,
+                                               double dt_value, StateOf<T>& s, ResultOf<T>& out) {
+  using M = MaskOf<T>;
+  const ContactParams& p = law.p;
+  const T zero(0.0), half(0.5), dt(dt_value);
+  const V3<T>& n = in.n;
+  const M in_contact = in.delta > zero;
+  // A contact that opens this step: the normal spring's work runs from delta_prev to
+  // contact loss (0), and whatever the tangential, rolling and twisting springs still
+  // hold is lost from the stored sum with no work done, which the ledger therefore
+  // counts as dissipated in its mode.
+  const T opening_work = select(s.touching && !in_contact, -half * s.fn_prev * s.delta_prev, zero);
+  // A new contact starts on the virgin branch from zero overlap.
+  const M fresh = !s.touching;
+  s.delta_max = select(fresh, zero, s.delta_max);
+  s.delta_prev = select(fresh, zero, s.delta_prev);
+  s.fn_prev = select(fresh, zero, s.fn_prev);
+  s.fdn_prev = select(fresh, zero, s.fdn_prev);
+  s.mtw = select(fresh, zero, s.mtw);
+  s.ft = select(fresh, V3<T>::zero(), s.ft);
+  s.mr = select(fresh, V3<T>::zero(), s.mr);
+  s.fdt = select(fresh, V3<T>::zero(), s.fdt);
+
+  // Normal spring.
+  const T fn = NormalWaltonBraun::force(T(p.kn), T(law.ku), in.delta, s.delta_max);
+  const T d_delta = in.delta - s.delta_prev;
+  if constexpr (Fx::ledger) {
+    out.work.normal = half * (s.fn_prev + fn) * d_delta;
+    out.stored.normal = fn * fn * T(law.half_inv_ku);
+    // The paper's eq. 20 books every loading increment as dissipated; kept beside the
+    // ledger (not in it) so the two accountings can be compared on one run.
+    out.normal_loading_work = select(d_delta > zero, out.work.normal, zero);
+  }
+  const M off_virgin = in.delta < s.delta_max;
+
+  // Relative motion of the contact points; branch vectors from centre to contact.
+  const T arm_a_len = in.ra - half * in.delta, arm_b_len = in.rb - half * in.delta;
+  // w_A x arm_A - w_B x arm_B = -w_arm x n
+  const V3<T> w_arm = arm_a_len * in.wa + arm_b_len * in.wb;
+  const V3<T> v = (in.va - in.vb) - cross(w_arm, n);
+  const T vn = dot(v, n);
+  const V3<T> vt = v - vn * n;
+  const T spin_angle = half * dt * dot(in.wa + in.wb, n);
+
+  // Tangential spring with Coulomb limit.
+  rotate_with_contact(s.ft, n, spin_angle);
+  const V3<T> ft_old = s.ft;
+  const V3<T> slip_increment = vt * dt;
+  s.sliding = update_spring_with_limit(s.ft, slip_increment, T(p.ks), T(p.mu_p) * fn);
+  if constexpr (Fx::ledger) {
+    out.work.tangential = -half * dot(ft_old + s.ft, slip_increment);
+    out.stored.tangential = squared_norm(s.ft) * T(law.half_inv_ks);
+  }
+
+  // Viscous damping, only on the unload/reload branch (normal) and while sticking
+  // (tangential). The normal damper never pulls the pair together.
+  T fdn = zero;
+  V3<T> fdt = V3<T>::zero();
+  if constexpr (Fx::damping) {
+    const T sqrt_mstar = lane_sqrt(in.mstar);
+    fdn = select(off_virgin, lane_max(-T(law.damping_n) * sqrt_mstar * vn, -fn), zero);
+    fdt = select(s.sliding, V3<T>::zero(), (-T(law.damping_t) * sqrt_mstar) * vt);
+    if constexpr (Fx::ledger) {
+      rotate_with_contact(s.fdt, n, spin_angle);
+      out.damped_normal = half * (s.fdn_prev + fdn) * d_delta;
+      out.damped_tangential = -half * dot(s.fdt + fdt, slip_increment);
+    }
+  }
+  // Without damping (e.g. a phase after one with it) no stale damper force survives in
+  // the state that outputs read the contact force from.
+  s.fdn_prev = fdn;
+  s.fdt = fdt;
+
+  V3<T> moment = V3<T>::zero();
+  if constexpr (Fx::rolling || Fx::twisting) {
+    const T rstar = in.ra * in.rb / (in.ra + in.rb);
+    const V3<T> w_rel = in.wa - in.wb;
+    const T w_twist = dot(w_rel, n);
+
+    // Rolling resistance: spring on the relative rotation in the tangent plane.
+    if constexpr (Fx::rolling) {
+      rotate_with_contact(s.mr, n, spin_angle);
+      const V3<T> mr_old = s.mr;
+      const V3<T> roll_increment = (w_rel - w_twist * n) * dt;
+      update_spring_with_limit(s.mr, roll_increment, T(p.kr), T(p.mu_r) * rstar * fn);
+      if constexpr (Fx::ledger) {
+        out.work.rolling = -half * dot(mr_old + s.mr, roll_increment);
+        out.stored.rolling = squared_norm(s.mr) * T(law.half_inv_kr);
+      }
+      moment += s.mr;
+    }
+
+    // Twisting resistance: spring on the relative rotation about n.
+    if constexpr (Fx::twisting) {
+      const T mtw_old = s.mtw;
+      const T twist_increment = w_twist * dt;
+      update_spring_with_limit(s.mtw, twist_increment, T(p.ktw), T(p.mu_tw) * rstar * fn);
+      if constexpr (Fx::ledger) {
+        out.work.twisting = -half * (mtw_old + s.mtw) * twist_increment;
+        out.stored.twisting = s.mtw * s.mtw * T(law.half_inv_ktw);
+      }
+      moment += s.mtw * n;
+    }
+  }
+
+  // Torques: arm_A = -arm_a_len n, arm_B = arm_b_len n.
+  const V3<T> f_tangent = s.ft + fdt;
+  const V3<T> n_x_ft = cross(n, f_tangent);
+  out.force_a = (fn + fdn) * n + f_tangent;
+  out.torque_a = moment - arm_a_len * n_x_ft;
+  out.torque_b = -arm_b_len * n_x_ft - moment;
+  s.delta_prev = in.delta;
+  s.fn_prev = fn;
+
+  // Pairs apart after this step: nothing acts, the history is gone (an apart contact's
+  // state is all zero, which the fresh-contact reset above also relies on).
+  const V3<T> none = V3<T>::zero();
+  out.force_a = select(in_contact, out.force_a, none);
+  out.torque_a = select(in_contact, out.torque_a, none);
+  out.torque_b = select(in_contact, out.torque_b, none);
+  if constexpr (Fx::ledger) {
+    out.work.normal = select(in_contact, out.work.normal, opening_work);
+    out.work.tangential = select(in_contact, out.work.tangential, zero);
+    out.stored.normal = select(in_contact, out.stored.normal, zero);
+    out.stored.tangential = select(in_contact, out.stored.tangential, zero);
+    out.normal_loading_work = select(in_contact, out.normal_loading_work, zero);
+    if constexpr (Fx::rolling) {
+      out.work.rolling = select(in_contact, out.work.rolling, zero);
+      out.stored.rolling = select(in_contact, out.stored.rolling, zero);
+    } else {
+      out.work.rolling = out.stored.rolling = zero;
+    }
+    if constexpr (Fx::twisting) {
+      out.work.twisting = select(in_contact, out.work.twisting, zero);
+      out.stored.twisting = select(in_contact, out.stored.twisting, zero);
+    } else {
+      out.work.twisting = out.stored.twisting = zero;
+    }
+    if constexpr (Fx::damping) {
+      out.damped_normal = select(in_contact, out.damped_normal, zero);
+      out.damped_tangential = select(in_contact, out.damped_tangential, zero);
+    } else {
+      out.damped_normal = out.damped_tangential = zero;
+    }
+  }
+  s.touching = in_contact;
+  s.sliding = s.sliding && in_contact;
+  s.delta_max = select(in_contact, s.delta_max, zero);
+  s.delta_prev = select(in_contact, s.delta_prev, zero);
+  s.fn_prev = select(in_contact, s.fn_prev, zero);
+  s.fdn_prev = select(in_contact, s.fdn_prev, zero);
+  s.mtw = select(in_contact, s.mtw, zero);
+  s.ft = select(in_contact, s.ft, none);
+  s.mr = select(in_contact, s.mr, none);
+  s.fdt = select(in_contact, s.fdt, none);
+}
+
+// One pair, in the kernel's Eigen types (tests, tools).
 struct PairInput {
   Vec3 n;         // unit normal, B to A
   double delta;   // overlap (m); <= 0 means apart
@@ -58,128 +255,52 @@ struct PairInput {
   Vec3 wa, wb;    // angular velocities at the half step (rad/s)
 };
 
-// Books the step in which a touching contact opens. The springs let go: the normal
-// spring's work runs from delta_prev to contact loss (0), and whatever the tangential,
-// rolling and twisting springs still hold is lost from the stored sum with no work
-// done, which the ledger therefore counts as dissipated in its mode.
-inline void open_contact(ContactState& s, ContactResult& out) {
-  out.work.normal = -0.5 * s.fn_prev * s.delta_prev;
-  s = ContactState{};
+inline V3<double> to_v3(const Vec3& v) {
+  return {v[0], v[1], v[2]};
+}
+inline Vec3 to_vec3(const V3<double>& v) {
+  return {v.x, v.y, v.z};
 }
 
-// out must arrive zeroed (ContactResult{}); only what this contact changes is written.
+inline StateOf<double> to_lanes(const ContactState& s) {
+  return {s.touching, s.sliding, s.delta_max, s.delta_prev, s.fn_prev,
+          s.fdn_prev, s.mtw,     to_v3(s.ft), to_v3(s.mr),  to_v3(s.fdt)};
+}
+inline ContactState from_lanes(const StateOf<double>& s) {
+  ContactState out;
+  out.touching = s.touching;
+  out.sliding = s.sliding;
+  out.delta_max = s.delta_max;
+  out.delta_prev = s.delta_prev;
+  out.fn_prev = s.fn_prev;
+  out.fdn_prev = s.fdn_prev;
+  out.mtw = s.mtw;
+  out.ft = to_vec3(s.ft);
+  out.mr = to_vec3(s.mr);
+  out.fdt = to_vec3(s.fdt);
+  return out;
+}
+
+// One contact at a time, in the kernel's types: the same law with T = double.
 template <class Fx>
-[[gnu::always_inline]] inline void evaluate_contact(const ContactLaw& law, const PairInput& in,
-                                                    double dt, ContactState& s,
-                                                    ContactResult& out) {
-  if (in.delta <= 0) {
-    if (s.touching) open_contact(s, out);
-    return;
-  }
-  if (!s.touching) {  // a new contact starts on the virgin branch from zero overlap
-    s = ContactState{};
-    s.touching = true;
-  }
-  const ContactParams& p = law.p;
-  const Vec3& n = in.n;
-
-  // Normal spring.
-  const double fn = NormalWaltonBraun::force(p.kn, law.ku, in.delta, s.delta_max);
-  const double d_delta = in.delta - s.delta_prev;
-  if constexpr (Fx::ledger) {
-    out.work.normal = 0.5 * (s.fn_prev + fn) * d_delta;
-    out.stored.normal = fn * fn * law.half_inv_ku;
-    // The paper's eq. 20 books every loading increment as dissipated; kept beside the
-    // ledger (not in it) so the two accountings can be compared on one run.
-    if (d_delta > 0) out.normal_loading_work = out.work.normal;
-  }
-  const bool off_virgin = in.delta < s.delta_max;
-
-  // Relative motion of the contact points; branch vectors from centre to contact.
-  const double arm_a_len = in.ra - 0.5 * in.delta, arm_b_len = in.rb - 0.5 * in.delta;
-  const Vec3 w_arm =
-      arm_a_len * in.wa + arm_b_len * in.wb;  // w_A x arm_A - w_B x arm_B = -w_arm x n
-  const Vec3 v = (in.va - in.vb) - w_arm.cross(n);
-  const double vn = v.dot(n);
-  const Vec3 vt = v - vn * n;
-  const double spin_angle = 0.5 * dt * (in.wa + in.wb).dot(n);
-
-  // Tangential spring with Coulomb limit.
-  rotate_with_contact(s.ft, n, spin_angle);
-  const Vec3 ft_old = s.ft;
-  const Vec3 slip_increment = vt * dt;
-  s.sliding = update_spring_with_limit(s.ft, slip_increment, p.ks, p.mu_p * fn);
-  if constexpr (Fx::ledger) {
-    out.work.tangential = -0.5 * (ft_old + s.ft).dot(slip_increment);
-    out.stored.tangential = s.ft.squaredNorm() * law.half_inv_ks;
-  }
-
-  // Viscous damping, only on the unload/reload branch (normal) and while sticking
-  // (tangential). The normal damper never pulls the pair together.
-  double fdn = 0;
-  Vec3 fdt = Vec3::Zero();
-  if constexpr (Fx::damping) {
-    const double sqrt_mstar = (off_virgin || !s.sliding) ? std::sqrt(in.mstar) : 0.0;
-    if (off_virgin) fdn = std::max(-law.damping_n * sqrt_mstar * vn, -fn);
-    rotate_with_contact(s.fdt, n, spin_angle);
-    if (!s.sliding) fdt = (-law.damping_t * sqrt_mstar) * vt;
-    if constexpr (Fx::ledger) {
-      out.damped_normal = 0.5 * (s.fdn_prev + fdn) * d_delta;
-      out.damped_tangential = -0.5 * (s.fdt + fdt).dot(slip_increment);
-    }
-    s.fdn_prev = fdn;
-    s.fdt = fdt;
-  } else {
-    // A phase without damping after one with it (preparation): no stale damper force
-    // may survive in the state that outputs read the contact force from.
-    s.fdn_prev = 0;
-    s.fdt.setZero();
-  }
-
-  Vec3 moment = Vec3::Zero();
-  if constexpr (Fx::rolling || Fx::twisting) {
-    const double rstar = in.ra * in.rb / (in.ra + in.rb);
-    const Vec3 w_rel = in.wa - in.wb;
-    const double w_twist = w_rel.dot(n);
-
-    // Rolling resistance: spring on the relative rotation in the tangent plane.
-    if constexpr (Fx::rolling) {
-      rotate_with_contact(s.mr, n, spin_angle);
-      const Vec3 mr_old = s.mr;
-      const Vec3 roll_increment = (w_rel - w_twist * n) * dt;
-      update_spring_with_limit(s.mr, roll_increment, p.kr, p.mu_r * rstar * fn);
-      if constexpr (Fx::ledger) {
-        out.work.rolling = -0.5 * (mr_old + s.mr).dot(roll_increment);
-        out.stored.rolling = s.mr.squaredNorm() * law.half_inv_kr;
-      }
-      moment += s.mr;
-    }
-
-    // Twisting resistance: spring on the relative rotation about n.
-    if constexpr (Fx::twisting) {
-      const double mtw_old = s.mtw;
-      const double twist_increment = w_twist * dt;
-      update_spring_with_limit(s.mtw, twist_increment, p.ktw, p.mu_tw * rstar * fn);
-      if constexpr (Fx::ledger) {
-        out.work.twisting = -0.5 * (mtw_old + s.mtw) * twist_increment;
-        out.stored.twisting = s.mtw * s.mtw * law.half_inv_ktw;
-      }
-      moment += s.mtw * n;
-    }
-  }
-
-  // Torques: arm_A = -arm_a_len n, arm_B = arm_b_len n.
-  const Vec3 f_tangent = s.ft + fdt;
-  const Vec3 n_x_ft = n.cross(f_tangent);
-  out.force_a = (fn + fdn) * n + f_tangent;
-  out.torque_a = moment - arm_a_len * n_x_ft;
-  out.torque_b = -arm_b_len * n_x_ft - moment;
-
-  s.delta_prev = in.delta;
-  s.fn_prev = fn;
+inline void evaluate_contact(const ContactLaw& law, const PairInput& in, double dt, ContactState& s,
+                             ContactResult& out) {
+  const PairOf<double> pair{to_v3(in.n),  in.delta,     in.ra,        in.rb,       in.mstar,
+                            to_v3(in.va), to_v3(in.vb), to_v3(in.wa), to_v3(in.wb)};
+  StateOf<double> state = to_lanes(s);
+  ResultOf<double> r{};
+  contact_law<Fx>(law, pair, dt, state, r);
+  s = from_lanes(state);
+  out.force_a = to_vec3(r.force_a);
+  out.torque_a = to_vec3(r.torque_a);
+  out.torque_b = to_vec3(r.torque_b);
+  out.work = {r.work.normal, r.work.tangential, r.work.rolling, r.work.twisting};
+  out.stored = {r.stored.normal, r.stored.tangential, r.stored.rolling, r.stored.twisting};
+  out.damped_normal = r.damped_normal;
+  out.damped_tangential = r.damped_tangential;
+  out.normal_loading_work = r.normal_loading_work;
 }
 
-// For callers that evaluate one contact at a time (tests, tools).
 template <class Fx>
 inline void evaluate_contact(const ContactParams& p, const PairInput& in, double dt,
                              ContactState& s, ContactResult& out) {

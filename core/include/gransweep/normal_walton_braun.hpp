@@ -9,21 +9,19 @@
 // Units: N/m, m, N.
 #pragma once
 
-#include <algorithm>
+#include "gransweep/lanes.hpp"
 
 namespace gransweep {
 
 struct NormalWaltonBraun {
   // Normal force for overlap delta > 0; raises delta_max on the virgin branch.
-  static double force(double kn, double ku, double delta, double& delta_max) {
-    if (delta >= delta_max) {
-      delta_max = delta;
-      return kn * delta;
-    }
-    return std::max(0.0, kn * delta_max - ku * (delta_max - delta));
+  template <class T>
+  [[gnu::always_inline]] static T force(const T& kn, const T& ku, const T& delta, T& delta_max) {
+    const MaskOf<T> virgin = delta >= delta_max;
+    const T reloaded = lane_max(T(0.0), kn * delta_max - ku * (delta_max - delta));
+    delta_max = select(virgin, delta, delta_max);
+    return select(virgin, kn * delta, reloaded);
   }
-
-  static double stored(double fn, double ku) { return fn * fn / (2.0 * ku); }
 };
 
 }  // namespace gransweep

@@ -5,20 +5,22 @@
 // the spin about n makes the law depend on the observer's rotation (a LAMMPS pitfall).
 #pragma once
 
-#include <cmath>
-
-#include "gransweep/vec.hpp"
+#include "gransweep/lanes.hpp"
 
 namespace gransweep {
 
-// n: current unit normal; spin_angle: 0.5 (w_A + w_B) . n * dt.
-[[gnu::always_inline]] inline void rotate_with_contact(Vec3& s, const Vec3& n, double spin_angle) {
-  const double norm2 = s.squaredNorm();
-  if (norm2 == 0.0) return;
-  Vec3 turned = s - s.dot(n) * n;
-  turned += spin_angle * n.cross(turned);
-  const double turned2 = turned.squaredNorm();
-  s = turned2 > 0 ? Vec3(turned * std::sqrt(norm2 / turned2)) : Vec3::Zero();
+// n: current unit normal; spin_angle: 0.5 (w_A + w_B) . n * dt. A zero vector, or one
+// along n (nothing left in the plane), becomes zero.
+template <class T>
+[[gnu::always_inline]] inline void rotate_with_contact(V3<T>& s, const V3<T>& n,
+                                                       const T& spin_angle) {
+  const T norm2 = squared_norm(s);
+  V3<T> turned = s - dot(s, n) * n;
+  turned += spin_angle * cross(n, turned);
+  const T turned2 = squared_norm(turned);
+  const MaskOf<T> in_plane = turned2 > T(0.0);
+  const T scale = lane_sqrt(norm2 / select(in_plane, turned2, T(1.0)));
+  s = turned * select(in_plane, scale, T(0.0));
 }
 
 }  // namespace gransweep

@@ -4,36 +4,34 @@
 //   trial = s - k * increment;   |trial| <= limit ? s = trial : s = limit * trial / |trial|
 //
 // The cut back to the limit is where the energy goes: dissipation = work - change of
-// k-spring energy |s|^2 / (2k), booked by the caller from the same values.
+// k-spring energy |s|^2 / (2k), booked by the caller from the same values. Written for
+// one contact (T = double) and for a pack of lanes (lanes.hpp).
 #pragma once
 
-#include <cmath>
-
-#include "gransweep/vec.hpp"
+#include "gransweep/lanes.hpp"
 
 namespace gransweep {
 
-// Returns true when the spring slides (was capped this step).
-inline bool update_spring_with_limit(Vec3& s, const Vec3& increment, double k, double limit) {
+// Returns where the spring slides (was capped this step).
+template <class T>
+[[gnu::always_inline]] inline MaskOf<T> update_spring_with_limit(V3<T>& s, const V3<T>& increment,
+                                                                 const T& k, const T& limit) {
   s -= k * increment;
-  const double norm2 = s.squaredNorm();
-  if (norm2 <= limit * limit) return false;
-  s *= limit / std::sqrt(norm2);
-  return true;
+  const T norm2 = squared_norm(s);
+  const MaskOf<T> slides = norm2 > limit * limit;
+  const T scale = limit / lane_sqrt(select(slides, norm2, T(1.0)));  // finite where unused
+  s = select(slides, s * scale, s);
+  return slides;
 }
 
-inline bool update_spring_with_limit(double& s, double increment, double k, double limit) {
+// The scalar spring (twisting): capping keeps the sign, so it is a clamp (limit >= 0).
+template <class T>
+[[gnu::always_inline]] inline MaskOf<T> update_spring_with_limit(T& s, const T& increment,
+                                                                 const T& k, const T& limit) {
   s -= k * increment;
-  if (std::abs(s) <= limit) return false;
-  s = std::copysign(limit, s);
-  return true;
-}
-
-inline double spring_energy(const Vec3& s, double k) {
-  return k > 0 ? s.squaredNorm() / (2 * k) : 0;
-}
-inline double spring_energy(double s, double k) {
-  return k > 0 ? s * s / (2 * k) : 0;
+  const MaskOf<T> slides = s > limit || s < -limit;
+  s = lane_min(lane_max(s, -limit), limit);
+  return slides;
 }
 
 }  // namespace gransweep

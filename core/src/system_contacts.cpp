@@ -1,0 +1,313 @@
+// The contact loop of System: every listed pair through the contact law, once per step.
+//
+// Per chunk of particle rows it runs in two stages. The geometry stage walks the pair
+// list, finds the pairs that touch or did touch (the rest only get a distance test) and
+// queues them; its short loop body lets the processor overlap the loads of many partner
+// particles. The law stage then evaluates the queue kLanes pairs at a time in SIMD
+// lanes (contact_law<Fx, DoubleLanes>), writes the states and B-side loads back, and
+// sums the A-side loads per row in list order. Queue and packs depend only on the chunk,
+// so the results are the same for any thread count.
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+#include "gransweep/contact_law.hpp"
+#include "gransweep/errors.hpp"
+#include "gransweep/parallel.hpp"
+#include "gransweep/system.hpp"
+
+namespace gransweep {
+namespace {
+
+// Particles per chunk of the contact loop (rows of the pair list): the unit of work
+// and of the fixed-order energy sums.
+constexpr std::int64_t kRowChunk = 256;
+
+using Lanes = DoubleLanes;
+using LaneMask = Lanes::mask_type;
+
+// Pairs of one row chunk that touch or did touch, in list order. Past `size`, entries up
+// to the next multiple of kLanes repeat the last one, so packs load whole registers.
+struct PairQueue {
+  static constexpr int kCapacity = 64;
+  static_assert(kCapacity % kLanes == 0);
+  int size = 0;
+  std::array<std::uint32_t, kCapacity> contact, a, b;
+  alignas(64) std::array<double, kCapacity> dx, dy, dz, dist2;
+  // What the row sums need back from the law.
+  alignas(64) std::array<double, kCapacity> fx, fy, fz, tx, ty, tz, delta;
+
+  bool full() const { return size == kCapacity; }
+  void push(std::uint32_t c, std::uint32_t i, std::uint32_t j, const Vec3& d, double d2) {
+    contact[size] = c, a[size] = i, b[size] = j;
+    dx[size] = d[0], dy[size] = d[1], dz[size] = d[2], dist2[size] = d2;
+    ++size;
+  }
+  int padded_size() {
+    const int padded = (size + kLanes - 1) / kLanes * kLanes;
+    for (int e = size; e < padded; ++e) {
+      contact[e] = contact[size - 1], a[e] = a[size - 1], b[e] = b[size - 1];
+      dx[e] = dx[size - 1], dy[e] = dy[size - 1], dz[e] = dz[size - 1];
+      dist2[e] = dist2[size - 1];
+    }
+    return padded;
+  }
+};
+
+[[gnu::always_inline]] inline Lanes load(const std::array<double, PairQueue::kCapacity>& from,
+                                         int at) {
+  return Lanes(from.data() + at, stdx::element_aligned);
+}
+[[gnu::always_inline]] inline void store(const Lanes& x,
+                                         std::array<double, PairQueue::kCapacity>& to, int at) {
+  x.copy_to(to.data() + at, stdx::element_aligned);
+}
+
+// Energy sums of one chunk, lane by lane; reduced over the lanes in a fixed order.
+struct LaneEnergies {
+  ModesOf<Lanes> work{Lanes(0.0), Lanes(0.0), Lanes(0.0), Lanes(0.0)};
+  ModesOf<Lanes> stored{Lanes(0.0), Lanes(0.0), Lanes(0.0), Lanes(0.0)};
+  Lanes damped_normal = 0.0, damped_tangential = 0.0, normal_loading_work = 0.0;
+
+  [[gnu::always_inline]] void add(const ResultOf<Lanes>& r, const LaneMask& used) {
+    const Lanes zero(0.0);
+    work.normal += select(used, r.work.normal, zero);
+    work.tangential += select(used, r.work.tangential, zero);
+    work.rolling += select(used, r.work.rolling, zero);
+    work.twisting += select(used, r.work.twisting, zero);
+    stored.normal += select(used, r.stored.normal, zero);
+    stored.tangential += select(used, r.stored.tangential, zero);
+    stored.rolling += select(used, r.stored.rolling, zero);
+    stored.twisting += select(used, r.stored.twisting, zero);
+    damped_normal += select(used, r.damped_normal, zero);
+    damped_tangential += select(used, r.damped_tangential, zero);
+    normal_loading_work += select(used, r.normal_loading_work, zero);
+  }
+  template <class Sums>
+  void reduce_into(Sums& sums) const {
+    for (int l = 0; l < kLanes; ++l) {
+      sums.work +=
+          ModeEnergies{work.normal[l], work.tangential[l], work.rolling[l], work.twisting[l]};
+      sums.stored += ModeEnergies{stored.normal[l], stored.tangential[l], stored.rolling[l],
+                                  stored.twisting[l]};
+      sums.damped_normal += damped_normal[l];
+      sums.damped_tangential += damped_tangential[l];
+      sums.normal_loading_work += normal_loading_work[l];
+    }
+  }
+};
+
+template <class Get>
+[[gnu::always_inline]] inline Lanes gather(Get get) {
+  return Lanes([&](auto l) [[gnu::always_inline]] { return get(static_cast<int>(l)); });
+}
+template <class Get>
+[[gnu::always_inline]] inline V3<Lanes> gather3(Get get) {
+  return {gather([&](int l) { return get(l)[0]; }), gather([&](int l) { return get(l)[1]; }),
+          gather([&](int l) { return get(l)[2]; })};
+}
+[[gnu::always_inline]] inline Vec3 lane(const V3<Lanes>& v, int l) {
+  return {v.x[l], v.y[l], v.z[l]};
+}
+
+[[gnu::always_inline]] inline StateOf<Lanes> gather_states(ContactState* const* st) {
+  StateOf<Lanes> s;
+  s.touching = gather([&](int l) { return st[l]->touching ? 1.0 : 0.0; }) > Lanes(0.0);
+  s.sliding = gather([&](int l) { return st[l]->sliding ? 1.0 : 0.0; }) > Lanes(0.0);
+  s.delta_max = gather([&](int l) { return st[l]->delta_max; });
+  s.delta_prev = gather([&](int l) { return st[l]->delta_prev; });
+  s.fn_prev = gather([&](int l) { return st[l]->fn_prev; });
+  s.fdn_prev = gather([&](int l) { return st[l]->fdn_prev; });
+  s.mtw = gather([&](int l) { return st[l]->mtw; });
+  s.ft = gather3([&](int l) -> const Vec3& { return st[l]->ft; });
+  s.mr = gather3([&](int l) -> const Vec3& { return st[l]->mr; });
+  s.fdt = gather3([&](int l) -> const Vec3& { return st[l]->fdt; });
+  return s;
+}
+
+[[gnu::always_inline]] inline void scatter_state(const StateOf<Lanes>& s, int l, ContactState& to) {
+  to.touching = s.touching[l];
+  to.sliding = s.sliding[l];
+  to.delta_max = s.delta_max[l];
+  to.delta_prev = s.delta_prev[l];
+  to.fn_prev = s.fn_prev[l];
+  to.fdn_prev = s.fdn_prev[l];
+  to.mtw = s.mtw[l];
+  to.ft = lane(s.ft, l);
+  to.mr = lane(s.mr, l);
+  to.fdt = lane(s.fdt, l);
+}
+
+}  // namespace
+
+void System::select_kernel() {
+  // Dispatch once to the instantiation holding exactly the effects this scene uses.
+  using Kernel = void (System::*)(double);
+  static constexpr auto table = []<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array<Kernel, sizeof...(I)>{&System::compute_contacts<
+        Effects<((I >> 4) & 1) != 0, ((I >> 3) & 1) != 0, ((I >> 2) & 1) != 0, ((I >> 1) & 1) != 0>,
+        (I & 1) != 0>...};
+  }
+  (std::make_index_sequence<32>{});
+  const unsigned index = (contact_.rolling_acts() ? 16u : 0u) |
+                         (contact_.twisting_acts() ? 8u : 0u) |
+                         (contact_.damping_acts() ? 4u : 0u) | (config_.energy_ledger ? 2u : 0u) |
+                         (track_virial_ ? 1u : 0u);
+  contact_kernel_ = table[index];
+}
+
+void System::evaluate_contacts(double spring_dt) {
+  (this->*contact_kernel_)(spring_dt);
+}
+
+template <class Fx, bool kVirial>
+void System::compute_contacts(double spring_dt) {
+  auto& contacts = neighbors_.contacts();
+  const auto& row = neighbors_.row_offset();
+  const auto n = static_cast<std::int64_t>(particles_.size());
+  b_loads_.resize(contacts.size());
+  const std::size_t n_chunks = (particles_.size() + kRowChunk - 1) / kRowChunk;
+  chunks_.assign(n_chunks, ChunkSums{});
+  virial_in_chunks_ = kVirial;
+  auto& P = particles_;
+  // What the contact law reads of a particle, in one place: a pair then touches two
+  // cache lines of each particle instead of one in each of five arrays.
+  packed_.resize(particles_.size());
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (std::int64_t p = 0; p < n; ++p) packed_[p] = {P.x[p], P.r[p], P.v[p], P.m[p], P.w[p]};
+  const PackedParticle* Q = packed_.data();
+  const ContactLaw law(contact_);  // a local copy: stores to contacts cannot alias it
+  const MinImage min_image(box_);
+  const double max_overlap = config_.max_overlap;
+  Contact* const list = contacts.data();
+  BSideLoad* const b_loads = b_loads_.data();
+
+  // Rows of particles A in fixed chunks: A's loads are summed here in list order, B's
+  // are left in b_loads_ for gather_loads. No two threads write the same particle.
+#pragma omp parallel for schedule(static) if (contacts.size() > 4 * kParallelMin)
+  for (std::int64_t ch = 0; ch < static_cast<std::int64_t>(n_chunks); ++ch) {
+    ChunkSums sums;
+    LaneEnergies energies;
+    PairQueue queue;
+    const auto note_worst = [&](std::uint32_t c, double ratio) {
+      if (sums.worst_contact < 0 || c < sums.worst_contact) {
+        sums.worst_contact = c;
+        sums.worst_ratio = ratio;
+      }
+    };
+
+    // The law stage: the queued pairs in packs of kLanes, then the A-side row sums.
+    const auto evaluate_queue = [&] {
+      if (queue.size == 0) return;
+      const int padded = queue.padded_size();
+      for (int e0 = 0; e0 < padded; e0 += kLanes) {
+        ContactState* st[kLanes];
+        const PackedParticle* pa[kLanes];
+        const PackedParticle* pb[kLanes];
+        for (int l = 0; l < kLanes; ++l) {
+          st[l] = &list[queue.contact[e0 + l]].state;
+          pa[l] = Q + queue.a[e0 + l];
+          pb[l] = Q + queue.b[e0 + l];
+        }
+        const Lanes dist2 = load(queue.dist2, e0);
+        const Lanes inv_dist = Lanes(1.0) / lane_sqrt(dist2);
+        PairOf<Lanes> in;
+        in.n = {load(queue.dx, e0) * inv_dist, load(queue.dy, e0) * inv_dist,
+                load(queue.dz, e0) * inv_dist};
+        in.ra = gather([&](int l) { return pa[l]->r; });
+        in.rb = gather([&](int l) { return pb[l]->r; });
+        in.delta = (in.ra + in.rb) - dist2 * inv_dist;
+        if constexpr (Fx::damping) {
+          const Lanes ma = gather([&](int l) { return pa[l]->m; });
+          const Lanes mb = gather([&](int l) { return pb[l]->m; });
+          in.mstar = ma * mb / (ma + mb);
+        } else {
+          in.mstar = Lanes(0.0);
+        }
+        in.va = gather3([&](int l) -> const Vec3& { return pa[l]->v; });
+        in.vb = gather3([&](int l) -> const Vec3& { return pb[l]->v; });
+        in.wa = gather3([&](int l) -> const Vec3& { return pa[l]->w; });
+        in.wb = gather3([&](int l) -> const Vec3& { return pb[l]->w; });
+
+        StateOf<Lanes> s = gather_states(st);
+        ResultOf<Lanes> out;
+        contact_law<Fx>(law, in, spring_dt, s, out);
+
+        const int used = std::min(kLanes, queue.size - e0);
+        for (int l = 0; l < used; ++l) {
+          scatter_state(s, l, *st[l]);
+          b_loads[queue.contact[e0 + l]] = {-lane(out.force_a, l), lane(out.torque_b, l)};
+        }
+        store(out.force_a.x, queue.fx, e0);
+        store(out.force_a.y, queue.fy, e0);
+        store(out.force_a.z, queue.fz, e0);
+        store(out.torque_a.x, queue.tx, e0);
+        store(out.torque_a.y, queue.ty, e0);
+        store(out.torque_a.z, queue.tz, e0);
+        store(in.delta, queue.delta, e0);
+        if constexpr (Fx::ledger) {
+          const LaneMask in_use = Lanes([](auto l) { return static_cast<double>(l); }) <
+                                  Lanes(static_cast<double>(used));
+          energies.add(out, in_use);
+        }
+      }
+      for (int e = 0; e < queue.size; ++e) {
+        const std::uint32_t i = queue.a[e];
+        const Vec3 f(queue.fx[e], queue.fy[e], queue.fz[e]);
+        P.f[i] += f;
+        P.t[i] += Vec3(queue.tx[e], queue.ty[e], queue.tz[e]);
+        if constexpr (kVirial)
+          sums.virial += Vec3(queue.dx[e], queue.dy[e], queue.dz[e]) * f.transpose();
+        const double r_small = std::min(Q[i].r, Q[queue.b[e]].r);
+        if (queue.delta[e] > max_overlap * r_small)
+          note_worst(queue.contact[e], queue.delta[e] / r_small);
+      }
+      queue.size = 0;
+    };
+
+    // The geometry stage.
+    const std::int64_t begin = ch * kRowChunk, end = std::min<std::int64_t>(n, begin + kRowChunk);
+    for (std::int64_t i = begin; i < end; ++i) {
+      const PackedParticle& a = Q[i];
+      P.f[i].setZero();
+      P.t[i].setZero();
+      for (std::uint32_t c = row[i]; c < row[i + 1]; ++c) {
+        const Contact& k = list[c];
+        const PackedParticle& b = Q[k.j];
+        const Vec3 d = min_image(a.x - b.x);
+        const double dist2 = d.squaredNorm();
+        const double sum_r = a.r + b.r;
+        if (dist2 >= sum_r * sum_r && !k.state.touching) {
+          b_loads[c].force.setZero();
+          b_loads[c].torque.setZero();
+          continue;
+        }
+        if (dist2 == 0.0) {  // no normal can be defined: report as an unbounded overlap
+          note_worst(c, std::numeric_limits<double>::infinity());
+          continue;
+        }
+        __builtin_prefetch(&k.state.ft, 1);  // the record's second line, for the law stage
+        queue.push(c, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(k.j), d, dist2);
+        if (queue.full()) evaluate_queue();
+      }
+    }
+    evaluate_queue();
+    if constexpr (Fx::ledger) energies.reduce_into(sums);
+    chunks_[ch] = sums;
+  }
+
+  for (const auto& s : chunks_) {
+    if (s.worst_contact < 0) continue;
+    const Contact& k = contacts[s.worst_contact];
+    std::ostringstream msg;
+    msg << "step " << step_ << ": particles " << k.i << " and " << k.j << " overlap by "
+        << s.worst_ratio
+        << " of the smaller radius, beyond numerics.max_overlap = " << config_.max_overlap
+        << " (an impact too violent for the contact stiffness, or dt too large)";
+    throw NumericalFailure(msg.str());
+  }
+}
+
+}  // namespace gransweep
