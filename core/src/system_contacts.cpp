@@ -40,9 +40,10 @@ struct PairQueue {
   alignas(64) std::array<double, kCapacity> fx, fy, fz, tx, ty, tz, delta;
 
   bool full() const { return size == kCapacity; }
-  void push(std::uint32_t c, std::uint32_t i, std::uint32_t j, const Vec3& d, double d2) {
+  void push(std::uint32_t c, std::uint32_t i, std::uint32_t j, double x, double y, double z,
+            double d2) {
     contact[size] = c, a[size] = i, b[size] = j;
-    dx[size] = d[0], dy[size] = d[1], dz[size] = d[2], dist2[size] = d2;
+    dx[size] = x, dy[size] = y, dz[size] = z, dist2[size] = d2;
     ++size;
   }
   int padded_size() {
@@ -172,12 +173,20 @@ void System::compute_contacts(double spring_dt) {
   chunks_.assign(n_chunks, ChunkSums{});
   virial_in_chunks_ = kVirial;
   auto& P = particles_;
-  // What the contact law reads of a particle, in one place: a pair then touches two
-  // cache lines of each particle instead of one in each of five arrays.
-  packed_.resize(particles_.size());
+  // What the loop reads of a particle, in two packed arrays: the distance tests of all
+  // listed pairs read only positions and radii (a quarter of the bytes, which stay in
+  // cache); the law reads the motion of the pairs that touch.
+  packed_position_.resize(particles_.size());
+  packed_motion_.resize(particles_.size());
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::int64_t p = 0; p < n; ++p) packed_[p] = {P.x[p], P.r[p], P.v[p], P.m[p], P.w[p]};
-  const PackedParticle* Q = packed_.data();
+  for (std::int64_t p = 0; p < n; ++p) {
+    packed_position_[p] = {P.x[p], P.r[p]};
+    packed_motion_[p] = {P.v[p], P.m[p], P.w[p]};
+  }
+  const PackedPosition* X = packed_position_.data();
+  const PackedMotion* V = packed_motion_.data();
+  const std::uint32_t* partner = neighbors_.partners().data();
+  std::uint8_t* touching = neighbors_.touching_flags().data();
   const ContactLaw law(contact_);  // a local copy: stores to contacts cannot alias it
   const MinImage min_image(box_);
   const double max_overlap = config_.max_overlap;
@@ -204,20 +213,20 @@ void System::compute_contacts(double spring_dt) {
       const int padded = queue.padded_size();
       for (int e0 = 0; e0 < padded; e0 += kLanes) {
         ContactState* st[kLanes];
-        const PackedParticle* pa[kLanes];
-        const PackedParticle* pb[kLanes];
+        const PackedMotion* pa[kLanes];
+        const PackedMotion* pb[kLanes];
         for (int l = 0; l < kLanes; ++l) {
           st[l] = &list[queue.contact[e0 + l]].state;
-          pa[l] = Q + queue.a[e0 + l];
-          pb[l] = Q + queue.b[e0 + l];
+          pa[l] = V + queue.a[e0 + l];
+          pb[l] = V + queue.b[e0 + l];
         }
         const Lanes dist2 = load(queue.dist2, e0);
         const Lanes inv_dist = Lanes(1.0) / lane_sqrt(dist2);
         PairOf<Lanes> in;
         in.n = {load(queue.dx, e0) * inv_dist, load(queue.dy, e0) * inv_dist,
                 load(queue.dz, e0) * inv_dist};
-        in.ra = gather([&](int l) { return pa[l]->r; });
-        in.rb = gather([&](int l) { return pb[l]->r; });
+        in.ra = gather([&](int l) { return X[queue.a[e0 + l]].r; });
+        in.rb = gather([&](int l) { return X[queue.b[e0 + l]].r; });
         in.delta = (in.ra + in.rb) - dist2 * inv_dist;
         if constexpr (Fx::damping) {
           const Lanes ma = gather([&](int l) { return pa[l]->m; });
@@ -238,6 +247,7 @@ void System::compute_contacts(double spring_dt) {
         const int used = std::min(kLanes, queue.size - e0);
         for (int l = 0; l < used; ++l) {
           scatter_state(s, l, *st[l]);
+          touching[queue.contact[e0 + l]] = s.touching[l] ? 1 : 0;
           b_loads[queue.contact[e0 + l]] = {-lane(out.force_a, l), lane(out.torque_b, l)};
         }
         store(out.force_a.x, queue.fx, e0);
@@ -260,7 +270,7 @@ void System::compute_contacts(double spring_dt) {
         P.t[i] += Vec3(queue.tx[e], queue.ty[e], queue.tz[e]);
         if constexpr (kVirial)
           sums.virial += Vec3(queue.dx[e], queue.dy[e], queue.dz[e]) * f.transpose();
-        const double r_small = std::min(Q[i].r, Q[queue.b[e]].r);
+        const double r_small = std::min(X[i].r, X[queue.b[e]].r);
         if (queue.delta[e] > max_overlap * r_small)
           note_worst(queue.contact[e], queue.delta[e] / r_small);
       }
@@ -270,26 +280,31 @@ void System::compute_contacts(double spring_dt) {
     // The geometry stage.
     const std::int64_t begin = ch * kRowChunk, end = std::min<std::int64_t>(n, begin + kRowChunk);
     for (std::int64_t i = begin; i < end; ++i) {
-      const PackedParticle& a = Q[i];
+      const PackedPosition& a = X[i];
       P.f[i].setZero();
       P.t[i].setZero();
       for (std::uint32_t c = row[i]; c < row[i + 1]; ++c) {
-        const Contact& k = list[c];
-        const PackedParticle& b = Q[k.j];
-        const Vec3 d = min_image(a.x - b.x);
-        const double dist2 = d.squaredNorm();
+        const std::uint32_t j = partner[c];
+        const PackedPosition& b = X[j];
+        // Component by component: an Eigen temporary here goes through the stack.
+        const double dx = min_image.along(0, a.x[0] - b.x[0]);
+        const double dy = min_image.along(1, a.x[1] - b.x[1]);
+        const double dz = min_image.along(2, a.x[2] - b.x[2]);
+        const double dist2 = dx * dx + dy * dy + dz * dz;
         const double sum_r = a.r + b.r;
-        if (dist2 >= sum_r * sum_r && !k.state.touching) {
-          b_loads[c].force.setZero();
-          b_loads[c].torque.setZero();
+        if (dist2 >= sum_r * sum_r && touching[c] == 0) {
+          b_loads[c] = {Vec3::Zero(), Vec3::Zero()};
           continue;
         }
         if (dist2 == 0.0) {  // no normal can be defined: report as an unbounded overlap
           note_worst(c, std::numeric_limits<double>::infinity());
           continue;
         }
-        __builtin_prefetch(&k.state.ft, 1);  // the record's second line, for the law stage
-        queue.push(c, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(k.j), d, dist2);
+        // The law stage reads the whole record and B's motion a few dozen pairs later.
+        __builtin_prefetch(&list[c]);
+        __builtin_prefetch(&list[c].state.ft);
+        __builtin_prefetch(V + j);
+        queue.push(c, static_cast<std::uint32_t>(i), j, dx, dy, dz, dist2);
         if (queue.full()) evaluate_queue();
       }
     }

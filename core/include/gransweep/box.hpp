@@ -48,10 +48,12 @@ struct MinImage {
     for (int k = 0; k < 3; ++k) inv[k] = 1.0 / size[k];
   }
   Vec3 operator()(Vec3 d) const {
-    for (int k = 0; k < 3; ++k) {
-      if (periodic[k]) d[k] -= size[k] * std::nearbyint(d[k] * inv[k]);
-    }
+    for (int k = 0; k < 3; ++k) d[k] = along(k, d[k]);
     return d;
+  }
+  // One component of the minimum image, along axis k.
+  double along(int k, double d) const {
+    return periodic[k] ? d - size[k] * std::nearbyint(d * inv[k]) : d;
   }
   Vec3 size, inv;
   std::array<bool, 3> periodic;

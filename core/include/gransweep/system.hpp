@@ -162,15 +162,19 @@ class System {
     Vec3 force, torque;
   };
   std::vector<BSideLoad> b_loads_;
-  // What the contact law reads of a particle, packed (see compute_contacts).
-  struct PackedParticle {
+  // What the contact loop reads of a particle, packed (see compute_contacts): position
+  // and radius for every listed pair's distance test, motion for the touching ones.
+  struct alignas(32) PackedPosition {
     Vec3 x;
     double r;
+  };
+  struct alignas(64) PackedMotion {
     Vec3 v;
     double m;
     Vec3 w;
   };
-  std::vector<PackedParticle> packed_;
+  std::vector<PackedPosition> packed_position_;
+  std::vector<PackedMotion> packed_motion_;
   bool track_virial_ = false;
   bool virial_in_chunks_ = false;  // the last contact loop summed the virial
   std::uint64_t step_ = 0;
