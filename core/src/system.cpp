@@ -221,6 +221,7 @@ bool System::kick_drift(double half_dt) {
   const bool listed = x_build.size() == n;
   const double limit2 = 0.25 * neighbors_.skin() * neighbors_.skin();
   bool moved_far = !listed;
+  const MinImage min_image(box_);
 #pragma omp parallel for schedule(static) reduction(|| : moved_far) if (n > kParallelMin)
   for (std::int64_t ch = 0; ch < static_cast<std::int64_t>(n_chunks); ++ch) {
     double work = 0;  // m g . dx, exact for the constant force over the step
@@ -237,7 +238,7 @@ bool System::kick_drift(double half_dt) {
       }
       P.x[p] += dx;
       box_.wrap(P.x[p]);
-      if (listed && box_.min_image(P.x[p] - x_build[p]).squaredNorm() > limit2) moved_far = true;
+      if (listed && min_image(P.x[p] - x_build[p]).squaredNorm() > limit2) moved_far = true;
     }
     if constexpr (kGravity) gravity_work_chunks_[ch] = work;
   }

@@ -29,7 +29,8 @@ struct Box {
   // Maps x into [0, L) along the periodic axes.
   void wrap(Vec3& x) const {
     for (int k = 0; k < 3; ++k) {
-      if (!periodic[k]) continue;
+      // Most calls find x inside already: no division then.
+      if (!periodic[k] || (x[k] >= 0 && x[k] < size[k])) continue;
       x[k] -= size[k] * std::floor(x[k] / size[k]);
       // Round-off at the ends: x just below L has x / L == 1, which leaves a tiny
       // negative x (exactly so with FMA); x just below 0 comes back as x == L.

@@ -100,16 +100,20 @@ template <class Fx, class T>
   // hold is lost from the stored sum with no work done, which the ledger therefore
   // counts as dissipated in its mode.
   const T opening_work = select(s.touching && !in_contact, -half * s.fn_prev * s.delta_prev, zero);
-  // A new contact starts on the virgin branch from zero overlap.
+  // A new contact starts on the virgin branch from zero overlap. (Packs where every
+  // lane is an old contact, or every lane touches, skip the selects below: one
+  // well-predicted branch per pack.)
   const M fresh = !s.touching;
-  s.delta_max = select(fresh, zero, s.delta_max);
-  s.delta_prev = select(fresh, zero, s.delta_prev);
-  s.fn_prev = select(fresh, zero, s.fn_prev);
-  s.fdn_prev = select(fresh, zero, s.fdn_prev);
-  s.mtw = select(fresh, zero, s.mtw);
-  s.ft = select(fresh, V3<T>::zero(), s.ft);
-  s.mr = select(fresh, V3<T>::zero(), s.mr);
-  s.fdt = select(fresh, V3<T>::zero(), s.fdt);
+  if (any_lane(fresh)) {
+    s.delta_max = select(fresh, zero, s.delta_max);
+    s.delta_prev = select(fresh, zero, s.delta_prev);
+    s.fn_prev = select(fresh, zero, s.fn_prev);
+    s.fdn_prev = select(fresh, zero, s.fdn_prev);
+    s.mtw = select(fresh, zero, s.mtw);
+    s.ft = select(fresh, V3<T>::zero(), s.ft);
+    s.mr = select(fresh, V3<T>::zero(), s.mr);
+    s.fdt = select(fresh, V3<T>::zero(), s.fdt);
+  }
 
   // Normal spring.
   const T fn = NormalWaltonBraun::force(T(p.kn), T(law.ku), in.delta, s.delta_max);
@@ -202,6 +206,14 @@ template <class Fx, class T>
   s.delta_prev = in.delta;
   s.fn_prev = fn;
 
+  s.touching = in_contact;
+  if constexpr (Fx::ledger) {
+    if constexpr (!Fx::rolling) out.work.rolling = out.stored.rolling = zero;
+    if constexpr (!Fx::twisting) out.work.twisting = out.stored.twisting = zero;
+    if constexpr (!Fx::damping) out.damped_normal = out.damped_tangential = zero;
+  }
+  if (all_lanes(in_contact)) return;
+
   // Pairs apart after this step: nothing acts, the history is gone (an apart contact's
   // state is all zero, which the fresh-contact reset above also relies on).
   const V3<T> none = V3<T>::zero();
@@ -217,23 +229,16 @@ template <class Fx, class T>
     if constexpr (Fx::rolling) {
       out.work.rolling = select(in_contact, out.work.rolling, zero);
       out.stored.rolling = select(in_contact, out.stored.rolling, zero);
-    } else {
-      out.work.rolling = out.stored.rolling = zero;
     }
     if constexpr (Fx::twisting) {
       out.work.twisting = select(in_contact, out.work.twisting, zero);
       out.stored.twisting = select(in_contact, out.stored.twisting, zero);
-    } else {
-      out.work.twisting = out.stored.twisting = zero;
     }
     if constexpr (Fx::damping) {
       out.damped_normal = select(in_contact, out.damped_normal, zero);
       out.damped_tangential = select(in_contact, out.damped_tangential, zero);
-    } else {
-      out.damped_normal = out.damped_tangential = zero;
     }
   }
-  s.touching = in_contact;
   s.sliding = s.sliding && in_contact;
   s.delta_max = select(in_contact, s.delta_max, zero);
   s.delta_prev = select(in_contact, s.delta_prev, zero);

@@ -23,29 +23,52 @@ using MaskOf = decltype(std::declval<T>() < std::declval<T>());
 [[gnu::always_inline]] inline double select(bool yes, double a, double b) {
   return yes ? a : b;
 }
-[[gnu::always_inline]] inline DoubleLanes select(const DoubleLanes::mask_type& yes,
-                                                 const DoubleLanes& a, const DoubleLanes& b) {
-  DoubleLanes out = b;
+template <class Abi>
+[[gnu::always_inline]] inline stdx::simd<double, Abi> select(
+    const stdx::simd_mask<double, Abi>& yes, const stdx::simd<double, Abi>& a,
+    const stdx::simd<double, Abi>& b) {
+  stdx::simd<double, Abi> out = b;
   stdx::where(yes, out) = a;
   return out;
 }
 [[gnu::always_inline]] inline double lane_sqrt(double x) {
   return std::sqrt(x);
 }
-[[gnu::always_inline]] inline DoubleLanes lane_sqrt(const DoubleLanes& x) {
+template <class Abi>
+[[gnu::always_inline]] inline stdx::simd<double, Abi> lane_sqrt(const stdx::simd<double, Abi>& x) {
   return stdx::sqrt(x);
 }
 [[gnu::always_inline]] inline double lane_max(double a, double b) {
   return std::max(a, b);
 }
-[[gnu::always_inline]] inline DoubleLanes lane_max(const DoubleLanes& a, const DoubleLanes& b) {
+template <class Abi>
+[[gnu::always_inline]] inline stdx::simd<double, Abi> lane_max(const stdx::simd<double, Abi>& a,
+                                                               const stdx::simd<double, Abi>& b) {
   return stdx::max(a, b);
 }
 [[gnu::always_inline]] inline double lane_min(double a, double b) {
   return std::min(a, b);
 }
-[[gnu::always_inline]] inline DoubleLanes lane_min(const DoubleLanes& a, const DoubleLanes& b) {
+template <class Abi>
+[[gnu::always_inline]] inline stdx::simd<double, Abi> lane_min(const stdx::simd<double, Abi>& a,
+                                                               const stdx::simd<double, Abi>& b) {
   return stdx::min(a, b);
+}
+
+// Whether any / every lane of a mask is set (a plain bool is one lane).
+[[gnu::always_inline]] inline bool any_lane(bool m) {
+  return m;
+}
+[[gnu::always_inline]] inline bool all_lanes(bool m) {
+  return m;
+}
+template <class Abi>
+[[gnu::always_inline]] inline bool any_lane(const stdx::simd_mask<double, Abi>& m) {
+  return stdx::any_of(m);
+}
+template <class Abi>
+[[gnu::always_inline]] inline bool all_lanes(const stdx::simd_mask<double, Abi>& m) {
+  return stdx::all_of(m);
 }
 
 // A 3-vector of T.
