@@ -62,15 +62,18 @@ struct ContactSet {
 // The law as it would be written if rolling, twisting, damping and the ledger did not
 // exist: the normal spring and the objective tangential spring with its Coulomb limit.
 template <class T>
-inline void reference_law(const ContactLaw& law, const PairOf<T>& in, double dt_value,
+[[gnu::always_inline]] inline void reference_law(const ContactLaw& law, const PairOf<T>& in, double dt_value,
                           StateOf<T>& s, ResultOf<T>& out) {
   const ContactParams& p = law.p;
   const T zero(0.0), half(0.5), dt(dt_value);
   const V3<T>& n = in.n;
   const MaskOf<T> in_contact = in.delta > zero;
   const MaskOf<T> fresh = !s.touching;
-  s.delta_max = select(fresh, zero, s.delta_max);
-  s.ft = select(fresh, V3<T>::zero(), s.ft);
+  if (any_lane(fresh)) {
+    s.delta_max = select(fresh, zero, s.delta_max);
+    s.delta_prev = select(fresh, zero, s.delta_prev);
+    s.ft = select(fresh, V3<T>::zero(), s.ft);
+  }
   const T fn = NormalWaltonBraun::force(T(p.kn), T(law.ku), in.delta, s.delta_max);
   const T arm_a_len = in.ra - half * in.delta, arm_b_len = in.rb - half * in.delta;
   const V3<T> w_arm = arm_a_len * in.wa + arm_b_len * in.wb;
@@ -79,15 +82,21 @@ inline void reference_law(const ContactLaw& law, const PairOf<T>& in, double dt_
   rotate_with_contact(s.ft, n, half * dt * dot(in.wa + in.wb, n));
   s.sliding = update_spring_with_limit(s.ft, vt * dt, T(p.ks), T(p.mu_p) * fn);
   const V3<T> n_x_ft = cross(n, s.ft);
-  const V3<T> none = V3<T>::zero();
-  out.force_a = select(in_contact, fn * n + s.ft, none);
-  out.torque_a = select(in_contact, -arm_a_len * n_x_ft, none);
-  out.torque_b = select(in_contact, -arm_b_len * n_x_ft, none);
+  out.force_a = fn * n + s.ft;
+  out.torque_a = -arm_a_len * n_x_ft;
+  out.torque_b = -arm_b_len * n_x_ft;
+  s.delta_prev = in.delta;
+  s.fn_prev = fn;
   s.touching = in_contact;
+  if (all_lanes(in_contact)) return;
+  const V3<T> none = V3<T>::zero();
+  out.force_a = select(in_contact, out.force_a, none);
+  out.torque_a = select(in_contact, out.torque_a, none);
+  out.torque_b = select(in_contact, out.torque_b, none);
   s.sliding = s.sliding && in_contact;
   s.delta_max = select(in_contact, s.delta_max, zero);
-  s.delta_prev = select(in_contact, in.delta, zero);
-  s.fn_prev = select(in_contact, fn, zero);
+  s.delta_prev = select(in_contact, s.delta_prev, zero);
+  s.fn_prev = select(in_contact, s.fn_prev, zero);
   s.ft = select(in_contact, s.ft, none);
 }
 
@@ -119,7 +128,10 @@ void ContactLawBench(benchmark::State& state) {
 }
 
 void ReferenceLaw(benchmark::State& state) {
-  run_contact_set(state, reference_law<DoubleLanes>);
+  run_contact_set(state, [](const ContactLaw& law, const PairOf<DoubleLanes>& in, double dt,
+                            StateOf<DoubleLanes>& s, ResultOf<DoubleLanes>& out) {
+    reference_law(law, in, dt, s, out);
+  });
 }
 
 // Particles at random in a periodic box at solid fraction ~0.55 (overlaps allowed: the
