@@ -174,7 +174,7 @@ void System::compute_contacts(double spring_dt) {
   virial_in_chunks_ = kVirial;
   auto& P = particles_;
   // What the loop reads of a particle, in two packed arrays: the distance tests of all
-  // listed pairs read only positions and radii (a quarter of the bytes, which stay in
+  // listed pairs read only positions and radii (32 of 88 bytes, which stay in
   // cache); the law reads the motion of the pairs that touch.
   packed_position_.resize(particles_.size());
   packed_motion_.resize(particles_.size());
