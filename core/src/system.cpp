@@ -194,12 +194,17 @@ void System::apply_local_damping() {
 void System::gather_loads() {
   const auto& offset = neighbors_.b_offset();
   const auto& entries = neighbors_.b_contacts();
+  const std::uint8_t* touching = neighbors_.touching_flags().data();
   const auto n = static_cast<std::int64_t>(particles_.size());
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::int64_t p = 0; p < n; ++p) {
     Vec3 f = particles_.f[p], t = particles_.t[p];
     for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
-      const BSideLoad& b = b_loads_[entries[e]];
+      // Only pairs in contact after this step hold a load; the others read the zero
+      // entry 0 (the contact loop writes no load for them). Touching and apart pairs
+      // alternate at random, so an index beats a branch here.
+      const std::uint32_t c = entries[e];
+      const BSideLoad& b = b_loads_[(1 + c) * touching[c]];
       f += b.force;
       t += b.torque;
     }

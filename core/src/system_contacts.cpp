@@ -40,11 +40,11 @@ struct PairQueue {
   alignas(64) std::array<double, kCapacity> fx, fy, fz, tx, ty, tz, delta;
 
   bool full() const { return size == kCapacity; }
-  void push(std::uint32_t c, std::uint32_t i, std::uint32_t j, double x, double y, double z,
-            double d2) {
+  // Writes a pair at the end without taking it in (size stays): see the geometry stage.
+  void write(std::uint32_t c, std::uint32_t i, std::uint32_t j, double x, double y, double z,
+             double d2) {
     contact[size] = c, a[size] = i, b[size] = j;
     dx[size] = x, dy[size] = y, dz[size] = z, dist2[size] = d2;
-    ++size;
   }
   int padded_size() {
     const int padded = (size + kLanes - 1) / kLanes * kLanes;
@@ -168,7 +168,8 @@ void System::compute_contacts(double spring_dt) {
   auto& contacts = neighbors_.contacts();
   const auto& row = neighbors_.row_offset();
   const auto n = static_cast<std::int64_t>(particles_.size());
-  b_loads_.resize(contacts.size());
+  b_loads_.resize(1 + contacts.size());
+  b_loads_[0] = {Vec3::Zero(), Vec3::Zero()};
   const std::size_t n_chunks = (particles_.size() + kRowChunk - 1) / kRowChunk;
   chunks_.assign(n_chunks, ChunkSums{});
   virial_in_chunks_ = kVirial;
@@ -191,7 +192,7 @@ void System::compute_contacts(double spring_dt) {
   const MinImage min_image(box_);
   const double max_overlap = config_.max_overlap;
   Contact* const list = contacts.data();
-  BSideLoad* const b_loads = b_loads_.data();
+  BSideLoad* const b_loads = b_loads_.data() + 1;  // indexed by contact
 
   // Rows of particles A in fixed chunks: A's loads are summed here in list order, B's
   // are left in b_loads_ for gather_loads. No two threads write the same particle.
@@ -292,19 +293,24 @@ void System::compute_contacts(double spring_dt) {
         const double dz = min_image.along(2, a.x[2] - b.x[2]);
         const double dist2 = dx * dx + dy * dy + dz * dz;
         const double sum_r = a.r + b.r;
-        if (dist2 >= sum_r * sum_r && touching[c] == 0) {
-          b_loads[c] = {Vec3::Zero(), Vec3::Zero()};
-          continue;
-        }
-        if (dist2 == 0.0) {  // no normal can be defined: report as an unbounded overlap
+        if (dist2 == 0.0) [[unlikely]] {  // no normal can be defined: an unbounded overlap
           note_worst(c, std::numeric_limits<double>::infinity());
           continue;
         }
+        // Touching and apart pairs alternate at random along a row, so the queue is
+        // appended to without a branch: every pair is written at the end, and only the
+        // ones that touch or did touch advance it. Apart pairs write no load at all
+        // (gather_loads reads the zero entry for them).
+        const std::uint32_t queued =
+            static_cast<std::uint32_t>(dist2 < sum_r * sum_r) | touching[c];
+        queue.write(c, static_cast<std::uint32_t>(i), j, dx, dy, dz, dist2);
+        queue.size += static_cast<int>(queued);
         // The law stage reads the whole record and B's motion a few dozen pairs later.
-        __builtin_prefetch(&list[c]);
-        __builtin_prefetch(&list[c].state.ft);
-        __builtin_prefetch(V + j);
-        queue.push(c, static_cast<std::uint32_t>(i), j, dx, dy, dz, dist2);
+        // (Apart pairs prefetch record 0 and particle 0, which stay in cache: no branch.)
+        const char* record = reinterpret_cast<const char*>(list + c * queued);
+        __builtin_prefetch(record);
+        __builtin_prefetch(record + 64);
+        __builtin_prefetch(V + j * queued);
         if (queue.full()) evaluate_queue();
       }
     }

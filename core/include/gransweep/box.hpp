@@ -43,21 +43,22 @@ struct Box {
 };
 
 // Box::min_image for a hot loop: the inverse lengths computed once, a multiply where
-// min_image divides. The image chosen is the same except at exact half-box ties.
+// min_image divides, and no branch (an open axis has length and inverse 0 here, which
+// leaves d as it is). The image chosen is the same except at exact half-box ties.
 struct MinImage {
-  explicit MinImage(const Box& box) : size(box.size), periodic(box.periodic) {
-    for (int k = 0; k < 3; ++k) inv[k] = 1.0 / size[k];
+  explicit MinImage(const Box& box) {
+    for (int k = 0; k < 3; ++k) {
+      size[k] = box.periodic[k] ? box.size[k] : 0.0;
+      inv[k] = box.periodic[k] ? 1.0 / box.size[k] : 0.0;
+    }
   }
   Vec3 operator()(Vec3 d) const {
     for (int k = 0; k < 3; ++k) d[k] = along(k, d[k]);
     return d;
   }
   // One component of the minimum image, along axis k.
-  double along(int k, double d) const {
-    return periodic[k] ? d - size[k] * std::nearbyint(d * inv[k]) : d;
-  }
+  double along(int k, double d) const { return d - size[k] * std::nearbyint(d * inv[k]); }
   Vec3 size, inv;
-  std::array<bool, 3> periodic;
 };
 
 }  // namespace gransweep

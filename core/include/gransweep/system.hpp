@@ -157,7 +157,8 @@ class System {
   NeighborList neighbors_;
   EnergyLedger ledger_;
   // Loads of each listed contact on its B particle, summed in gather_loads; the A side
-  // is summed in the contact loop itself.
+  // is summed in the contact loop itself. Entry 1 + c is contact c's, written only while
+  // it touches; entry 0 stays zero and is what the pairs apart read (no branch).
   struct BSideLoad {
     Vec3 force, torque;
   };
