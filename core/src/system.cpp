@@ -196,6 +196,8 @@ void System::gather_loads() {
   const auto& entries = neighbors_.b_contacts();
   const std::uint8_t* touching = neighbors_.touching_flags().data();
   const auto n = static_cast<std::int64_t>(particles_.size());
+  const std::uint32_t n_entries = offset.back();
+  constexpr std::uint32_t kAhead = 16;
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::int64_t p = 0; p < n; ++p) {
     Vec3 f = particles_.f[p], t = particles_.t[p];
@@ -204,6 +206,11 @@ void System::gather_loads() {
       // entry 0 (the contact loop writes no load for them). Touching and apart pairs
       // alternate at random, so an index beats a branch here.
       const std::uint32_t c = entries[e];
+      // The loads are spread over megabytes in contact order: fetch a few ahead.
+      if (e + kAhead < n_entries) {
+        const std::uint32_t later = entries[e + kAhead];
+        __builtin_prefetch(&b_loads_[(1 + later) * touching[later]]);
+      }
       const BSideLoad& b = b_loads_[(1 + c) * touching[c]];
       f += b.force;
       t += b.torque;

@@ -9,12 +9,14 @@
 // so the results are the same for any thread count.
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <limits>
 #include <sstream>
 #include <utility>
 
 #include "gransweep/contact_law.hpp"
 #include "gransweep/errors.hpp"
+#include "gransweep/lane_transpose.hpp"
 #include "gransweep/parallel.hpp"
 #include "gransweep/system.hpp"
 
@@ -104,41 +106,77 @@ template <class Get>
 [[gnu::always_inline]] inline Lanes gather(Get get) {
   return Lanes([&](auto l) [[gnu::always_inline]] { return get(static_cast<int>(l)); });
 }
-template <class Get>
-[[gnu::always_inline]] inline V3<Lanes> gather3(Get get) {
-  return {gather([&](int l) { return get(l)[0]; }), gather([&](int l) { return get(l)[1]; }),
-          gather([&](int l) { return get(l)[2]; })};
-}
 [[gnu::always_inline]] inline Vec3 lane(const V3<Lanes>& v, int l) {
   return {v.x[l], v.y[l], v.z[l]};
 }
+
+// Runs of 4 doubles, lane l's starting at record(l), field by field across the lanes.
+template <class Record>
+[[gnu::always_inline]] inline std::array<Lanes, 4> load_records4(Record record) {
+  const double* rows[kLanes];
+  for (int l = 0; l < kLanes; ++l) rows[l] = record(l);
+  std::array<Lanes, 4> fields;
+  load_transposed4(rows, fields);
+  return fields;
+}
+
+// The history of a contact as one run of kHistory doubles, delta_max first; the
+// static_asserts hold contact_state.hpp to that order.
+constexpr int kHistory = 14;
+static_assert(offsetof(ContactState, delta_prev) == offsetof(ContactState, delta_max) + 8 &&
+              offsetof(ContactState, fn_prev) == offsetof(ContactState, delta_max) + 16 &&
+              offsetof(ContactState, fdn_prev) == offsetof(ContactState, delta_max) + 24 &&
+              offsetof(ContactState, mtw) == offsetof(ContactState, delta_max) + 32 &&
+              offsetof(ContactState, ft) == offsetof(ContactState, delta_max) + 40 &&
+              offsetof(ContactState, mr) == offsetof(ContactState, delta_max) + 64 &&
+              offsetof(ContactState, fdt) == offsetof(ContactState, delta_max) + 88 &&
+              sizeof(Vec3) == 24 &&
+              offsetof(ContactState, delta_max) + 8 * kHistory <= sizeof(ContactState));
 
 [[gnu::always_inline]] inline StateOf<Lanes> gather_states(ContactState* const* st) {
   StateOf<Lanes> s;
   s.touching = gather([&](int l) { return st[l]->touching ? 1.0 : 0.0; }) > Lanes(0.0);
   s.sliding = gather([&](int l) { return st[l]->sliding ? 1.0 : 0.0; }) > Lanes(0.0);
-  s.delta_max = gather([&](int l) { return st[l]->delta_max; });
-  s.delta_prev = gather([&](int l) { return st[l]->delta_prev; });
-  s.fn_prev = gather([&](int l) { return st[l]->fn_prev; });
-  s.fdn_prev = gather([&](int l) { return st[l]->fdn_prev; });
-  s.mtw = gather([&](int l) { return st[l]->mtw; });
-  s.ft = gather3([&](int l) -> const Vec3& { return st[l]->ft; });
-  s.mr = gather3([&](int l) -> const Vec3& { return st[l]->mr; });
-  s.fdt = gather3([&](int l) -> const Vec3& { return st[l]->fdt; });
+  const double* rows[kLanes];
+  for (int l = 0; l < kLanes; ++l) rows[l] = &st[l]->delta_max;
+  const auto advance = [&](int by) {
+    for (int l = 0; l < kLanes; ++l) rows[l] += by;
+  };
+  std::array<Lanes, 4> q;
+  load_transposed4(rows, q);
+  s.delta_max = q[0], s.delta_prev = q[1], s.fn_prev = q[2], s.fdn_prev = q[3];
+  advance(4);
+  load_transposed4(rows, q);
+  s.mtw = q[0], s.ft = {q[1], q[2], q[3]};
+  advance(4);
+  load_transposed4(rows, q);
+  s.mr = {q[0], q[1], q[2]}, s.fdt.x = q[3];
+  advance(4);
+  std::array<Lanes, 2> last;
+  load_transposed2(rows, last);
+  s.fdt.y = last[0], s.fdt.z = last[1];
   return s;
 }
 
-[[gnu::always_inline]] inline void scatter_state(const StateOf<Lanes>& s, int l, ContactState& to) {
-  to.touching = s.touching[l];
-  to.sliding = s.sliding[l];
-  to.delta_max = s.delta_max[l];
-  to.delta_prev = s.delta_prev[l];
-  to.fn_prev = s.fn_prev[l];
-  to.fdn_prev = s.fdn_prev[l];
-  to.mtw = s.mtw[l];
-  to.ft = lane(s.ft, l);
-  to.mr = lane(s.mr, l);
-  to.fdt = lane(s.fdt, l);
+// The inverse of gather_states for the first `used` lanes.
+[[gnu::always_inline]] inline void scatter_states(const StateOf<Lanes>& s, ContactState* const* st,
+                                                  int used) {
+  for (int l = 0; l < used; ++l) {
+    st[l]->touching = s.touching[l];
+    st[l]->sliding = s.sliding[l];
+  }
+  double* rows[kLanes];
+  for (int l = 0; l < kLanes; ++l) rows[l] = &st[l]->delta_max;
+  const auto advance = [&](int by) {
+    for (int l = 0; l < kLanes; ++l) rows[l] += by;
+  };
+  store_transposed4({s.delta_max, s.delta_prev, s.fn_prev, s.fdn_prev}, rows, used);
+  advance(4);
+  store_transposed4({s.mtw, s.ft.x, s.ft.y, s.ft.z}, rows, used);
+  advance(4);
+  store_transposed4({s.mr.x, s.mr.y, s.mr.z, s.fdt.x}, rows, used);
+  advance(4);
+  store_transposed2({s.fdt.y, s.fdt.z}, rows, used);
 }
 
 }  // namespace
@@ -182,7 +220,7 @@ void System::compute_contacts(double spring_dt) {
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::int64_t p = 0; p < n; ++p) {
     packed_position_[p] = {P.x[p], P.r[p]};
-    packed_motion_[p] = {P.v[p], P.m[p], P.w[p]};
+    packed_motion_[p] = {P.v[p], P.m[p], P.w[p], 0.0};
   }
   const PackedPosition* X = packed_position_.data();
   const PackedMotion* V = packed_motion_.data();
@@ -229,25 +267,30 @@ void System::compute_contacts(double spring_dt) {
         in.ra = gather([&](int l) { return X[queue.a[e0 + l]].r; });
         in.rb = gather([&](int l) { return X[queue.b[e0 + l]].r; });
         in.delta = (in.ra + in.rb) - dist2 * inv_dist;
+        // Each particle's motion is two runs of 4 doubles: {v, m} and {w, unused}.
+        const auto v_m_a = load_records4([&](int l) { return pa[l]->v.data(); });
+        const auto v_m_b = load_records4([&](int l) { return pb[l]->v.data(); });
+        const auto w_a = load_records4([&](int l) { return pa[l]->w.data(); });
+        const auto w_b = load_records4([&](int l) { return pb[l]->w.data(); });
+        in.va = {v_m_a[0], v_m_a[1], v_m_a[2]};
+        in.vb = {v_m_b[0], v_m_b[1], v_m_b[2]};
+        in.wa = {w_a[0], w_a[1], w_a[2]};
+        in.wb = {w_b[0], w_b[1], w_b[2]};
+        const Lanes& ma = v_m_a[3];
+        const Lanes& mb = v_m_b[3];
         if constexpr (Fx::damping) {
-          const Lanes ma = gather([&](int l) { return pa[l]->m; });
-          const Lanes mb = gather([&](int l) { return pb[l]->m; });
           in.mstar = ma * mb / (ma + mb);
         } else {
           in.mstar = Lanes(0.0);
         }
-        in.va = gather3([&](int l) -> const Vec3& { return pa[l]->v; });
-        in.vb = gather3([&](int l) -> const Vec3& { return pb[l]->v; });
-        in.wa = gather3([&](int l) -> const Vec3& { return pa[l]->w; });
-        in.wb = gather3([&](int l) -> const Vec3& { return pb[l]->w; });
 
         StateOf<Lanes> s = gather_states(st);
         ResultOf<Lanes> out;
         contact_law<Fx>(law, in, spring_dt, s, out);
 
         const int used = std::min(kLanes, queue.size - e0);
+        scatter_states(s, st, used);
         for (int l = 0; l < used; ++l) {
-          scatter_state(s, l, *st[l]);
           touching[queue.contact[e0 + l]] = s.touching[l] ? 1 : 0;
           b_loads[queue.contact[e0 + l]] = {-lane(out.force_a, l), lane(out.torque_b, l)};
         }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -169,11 +170,14 @@ class System {
     Vec3 x;
     double r;
   };
-  struct alignas(64) PackedMotion {
+  struct alignas(64) PackedMotion {  // two runs of 4 doubles for the contact loop
     Vec3 v;
     double m;
     Vec3 w;
+    double unused = 0;
   };
+  static_assert(offsetof(PackedMotion, m) == 24 && offsetof(PackedMotion, w) == 32 &&
+                offsetof(PackedMotion, unused) == 56);
   std::vector<PackedPosition> packed_position_;
   std::vector<PackedMotion> packed_motion_;
   bool track_virial_ = false;
