@@ -192,9 +192,11 @@ void NeighborList::build_index(std::size_t n_particles) {
   std::vector<std::uint32_t> fill(b_offset_.begin(), b_offset_.end() - 1);
   for (std::uint32_t c = 0; c < contacts_.size(); ++c) b_contacts_[fill[contacts_[c].j]++] = c;
   partner_.resize(contacts_.size());
+  owner_.resize(contacts_.size());
   touching_.resize(contacts_.size());
   for (std::size_t c = 0; c < contacts_.size(); ++c) {
     partner_[c] = static_cast<std::uint32_t>(contacts_[c].j);
+    owner_[c] = static_cast<std::uint32_t>(contacts_[c].i);
     touching_[c] = contacts_[c].state.touching ? 1 : 0;
   }
 }

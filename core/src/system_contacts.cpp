@@ -1,12 +1,12 @@
 // The contact loop of System: every listed pair through the contact law, once per step.
 //
 // Per chunk of particle rows it runs in two stages. The geometry stage walks the pair
-// list, finds the pairs that touch or did touch (the rest only get a distance test) and
-// queues them; its short loop body lets the processor overlap the loads of many partner
-// particles. The law stage then evaluates the queue kLanes pairs at a time in SIMD
-// lanes (contact_law<Fx, DoubleLanes>), writes the states and B-side loads back, and
-// sums the A-side loads per row in list order. Queue and packs depend only on the chunk,
-// so the results are the same for any thread count.
+// list kLanes pairs at a time, finds the pairs that touch or did touch (the rest only
+// get a distance test) and queues them; its short loop body lets the processor overlap
+// the loads of many partner particles. The law stage then evaluates the queue kLanes
+// pairs at a time in SIMD lanes (contact_law<Fx, DoubleLanes>), writes the states and
+// B-side loads back, and sums the A-side loads per row in list order. Queue and packs
+// depend only on the chunk, so the results are the same for any thread count.
 #include <algorithm>
 #include <array>
 #include <cstddef>
@@ -225,6 +225,7 @@ void System::compute_contacts(double spring_dt) {
   const PackedPosition* X = packed_position_.data();
   const PackedMotion* V = packed_motion_.data();
   const std::uint32_t* partner = neighbors_.partners().data();
+  const std::uint32_t* owner = neighbors_.owners().data();
   std::uint8_t* touching = neighbors_.touching_flags().data();
   const ContactLaw law(contact_);  // a local copy: stores to contacts cannot alias it
   const MinImage min_image(box_);
@@ -321,22 +322,33 @@ void System::compute_contacts(double spring_dt) {
       queue.size = 0;
     };
 
-    // The geometry stage.
+    // The geometry stage: the chunk's listed pairs, kLanes at a time through the
+    // distance test, then one by one into the queue.
     const std::int64_t begin = ch * kRowChunk, end = std::min<std::int64_t>(n, begin + kRowChunk);
     for (std::int64_t i = begin; i < end; ++i) {
-      const PackedPosition& a = X[i];
       P.f[i].setZero();
       P.t[i].setZero();
-      for (std::uint32_t c = row[i]; c < row[i + 1]; ++c) {
-        const std::uint32_t j = partner[c];
-        const PackedPosition& b = X[j];
-        // Component by component: an Eigen temporary here goes through the stack.
-        const double dx = min_image.along(0, a.x[0] - b.x[0]);
-        const double dy = min_image.along(1, a.x[1] - b.x[1]);
-        const double dz = min_image.along(2, a.x[2] - b.x[2]);
-        const double dist2 = dx * dx + dy * dy + dz * dz;
-        const double sum_r = a.r + b.r;
-        if (dist2 == 0.0) [[unlikely]] {  // no normal can be defined: an unbounded overlap
+    }
+    const std::uint32_t c_end = row[end];
+    for (std::uint32_t c0 = row[begin]; c0 < c_end; c0 += kLanes) {
+      // Past the chunk's last pair the lanes repeat it; they are not queued.
+      const auto clamped = [&](int l) { return std::min<std::uint32_t>(c0 + l, c_end - 1); };
+      const auto xa = load_records4([&](int l) { return X[owner[clamped(l)]].x.data(); });
+      const auto xb = load_records4([&](int l) { return X[partner[clamped(l)]].x.data(); });
+      alignas(64) double d[3][kLanes], dist2[kLanes], reach2[kLanes];
+      Lanes d2(0.0);
+      for (int k = 0; k < 3; ++k) {
+        const Lanes dk = min_image.along(k, xa[k] - xb[k]);
+        d2 += dk * dk;
+        dk.copy_to(d[k], stdx::vector_aligned);
+      }
+      const Lanes sum_r = xa[3] + xb[3];
+      d2.copy_to(dist2, stdx::vector_aligned);
+      (sum_r * sum_r).copy_to(reach2, stdx::vector_aligned);
+      const int valid = static_cast<int>(std::min<std::uint32_t>(kLanes, c_end - c0));
+      for (int l = 0; l < valid; ++l) {
+        const std::uint32_t c = c0 + l;
+        if (dist2[l] == 0.0) [[unlikely]] {  // no normal can be defined: an unbounded overlap
           note_worst(c, std::numeric_limits<double>::infinity());
           continue;
         }
@@ -344,9 +356,9 @@ void System::compute_contacts(double spring_dt) {
         // appended to without a branch: every pair is written at the end, and only the
         // ones that touch or did touch advance it. Apart pairs write no load at all
         // (gather_loads reads the zero entry for them).
-        const std::uint32_t queued =
-            static_cast<std::uint32_t>(dist2 < sum_r * sum_r) | touching[c];
-        queue.write(c, static_cast<std::uint32_t>(i), j, dx, dy, dz, dist2);
+        const std::uint32_t queued = static_cast<std::uint32_t>(dist2[l] < reach2[l]) | touching[c];
+        const std::uint32_t j = partner[c];
+        queue.write(c, owner[c], j, d[0][l], d[1][l], d[2][l], dist2[l]);
         queue.size += static_cast<int>(queued);
         // The law stage reads the whole record and B's motion a few dozen pairs later.
         // (Apart pairs prefetch record 0 and particle 0, which stay in cache: no branch.)

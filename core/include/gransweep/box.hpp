@@ -56,8 +56,12 @@ struct MinImage {
     for (int k = 0; k < 3; ++k) d[k] = along(k, d[k]);
     return d;
   }
-  // One component of the minimum image, along axis k.
-  double along(int k, double d) const { return d - size[k] * std::nearbyint(d * inv[k]); }
+  // One component of the minimum image, along axis k, for a double or a pack of lanes.
+  template <class T>
+  T along(int k, const T& d) const {
+    using std::nearbyint;  // and, by argument lookup, the lanes' own
+    return d - T(size[k]) * nearbyint(d * T(inv[k]));
+  }
   Vec3 size, inv;
 };
 

@@ -51,9 +51,10 @@ class NeighborList {
 
   // Compact copies for the contact loop's distance tests, which would otherwise pull a
   // whole Contact record through the cache per listed pair: the B particle of each
-  // contact, and whether it touched at the last evaluation. Whoever changes a
-  // contact's state.touching updates touching_flags() alongside.
+  // contact (and its A particle), and whether it touched at the last evaluation.
+  // Whoever changes a contact's state.touching updates touching_flags() alongside.
   const std::vector<std::uint32_t>& partners() const { return partner_; }
+  const std::vector<std::uint32_t>& owners() const { return owner_; }
   std::vector<std::uint8_t>& touching_flags() { return touching_; }
 
   double skin() const { return skin_; }
@@ -68,7 +69,7 @@ class NeighborList {
   std::vector<std::uint32_t> row_offset_;
   std::vector<std::uint32_t> b_offset_;
   std::vector<std::uint32_t> b_contacts_;
-  std::vector<std::uint32_t> partner_;
+  std::vector<std::uint32_t> partner_, owner_;
   std::vector<std::uint8_t> touching_;
   std::size_t builds_ = 0;
 };
