@@ -70,7 +70,8 @@ nlohmann::json phases_json(const StepPhaseTimes& p, double steps) {
           {"neighbor_ms_per_step", p.neighbor * ms},
           {"contacts_ms_per_step", p.contacts * ms},
           {"gather_ms_per_step", p.gather * ms},
-          {"ledger_ms_per_step", p.ledger * ms}};
+          {"ledger_ms_per_step", p.ledger * ms},
+          {"thread_idle_ms_per_step", p.thread_idle * ms}};
 }
 
 }  // namespace

@@ -11,6 +11,7 @@ add_library(gransweep_core
   src/neighbor_list.cpp
   src/system.cpp
   src/system_contacts.cpp
+  src/parallel.cpp
   src/summary.cpp
   src/free_run.cpp
   src/h5_io.cpp

@@ -3,6 +3,7 @@ add_executable(gransweep_tests
   test_contact_law.cpp
   test_contact_law_lanes.cpp
   test_lane_transpose.cpp
+  test_parallel.cpp
   test_impact.cpp
   test_gas.cpp
   test_neighbor_list.cpp

@@ -4,6 +4,7 @@
 
 #include <cstring>
 
+#include "gransweep/parallel.hpp"
 #include "gransweep/stable_dt.hpp"
 #include "test_support.hpp"
 
@@ -13,6 +14,7 @@ namespace {
 struct Snapshot {
   std::vector<Vec3> x, v, w;
   EnergyLedger ledger;
+  std::size_t listed_pairs = 0;
 };
 
 Snapshot run_with_threads(int threads) {
@@ -31,24 +33,32 @@ Snapshot run_with_threads(int threads) {
   c.kr = 1e-5;
   c.ktw = 1e-5;
   const double dt = 0.15 * estimate_stable_step(c, particles).dt;
-  System s(box, particles, c, SystemConfig{dt, 0.4 * 60e-6, 0.5});
+  // A skin of one smallest diameter lists more than 4 kParallelMin pairs (3.5 per particle).
+  System s(box, particles, c, SystemConfig{dt, 2.0 * 60e-6, 0.5});
   s.run(800);
   omp_set_num_threads(saved);
-  return {s.particles().x, s.particles().v, s.particles().w, s.ledger()};
+  return {s.particles().x, s.particles().v, s.particles().w, s.ledger(),
+          s.neighbors().contacts().size()};
 }
 
 bool bitwise_equal(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
 }
 
-TEST(Determinism, OneAndTwoThreadsGiveBitwiseIdenticalResults) {
+// Threads take shares of the chunks that follow their busy times, so the assignment
+// differs from run to run; with 3 threads on fewer cores it moves all the time.
+TEST(Determinism, OneTwoAndThreeThreadsGiveBitwiseIdenticalResults) {
   const Snapshot one = run_with_threads(1);
-  const Snapshot two = run_with_threads(2);
-  EXPECT_TRUE(bitwise_equal(one.x, two.x));
-  EXPECT_TRUE(bitwise_equal(one.v, two.v));
-  EXPECT_TRUE(bitwise_equal(one.w, two.w));
-  EXPECT_EQ(std::memcmp(&one.ledger, &two.ledger, sizeof(EnergyLedger)), 0);
-  EXPECT_GT(one.ledger.dissipated().tangential, 0.0);  // friction really acted
+  EXPECT_GT(one.listed_pairs, static_cast<std::size_t>(4 * kParallelMin));  // contact loop threaded
+  EXPECT_GT(one.ledger.dissipated().tangential, 0.0);                       // friction really acted
+  for (const int threads : {2, 3}) {
+    const Snapshot other = run_with_threads(threads);
+    EXPECT_TRUE(bitwise_equal(one.x, other.x)) << threads << " threads";
+    EXPECT_TRUE(bitwise_equal(one.v, other.v)) << threads << " threads";
+    EXPECT_TRUE(bitwise_equal(one.w, other.w)) << threads << " threads";
+    EXPECT_EQ(std::memcmp(&one.ledger, &other.ledger, sizeof(EnergyLedger)), 0)
+        << threads << " threads";
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -13,8 +14,6 @@
 
 namespace gransweep {
 namespace {
-
-constexpr std::size_t kParticleChunk = 1024;
 
 // Adds the time since the last mark to one phase's total (only while timing is on).
 class PhaseClock {
@@ -149,6 +148,7 @@ void System::step() {
   const double dt = config_.dt;
   PhaseClock clock(timing_);
   StepPhaseTimes& times = phase_times_;
+  const double idle_before = timing_ ? shares_.idle_seconds() : 0.0;
   const bool moved_far = has_gravity_ ? kick_drift<true>(0.5 * dt) : kick_drift<false>(0.5 * dt);
   ++step_;
   clock.mark(times.integrate);
@@ -178,6 +178,7 @@ void System::step() {
   clock.mark(times.integrate);
   update_ledger(false);
   clock.mark(times.ledger);
+  if (timing_) times.thread_idle += shares_.idle_seconds() - idle_before;
 }
 
 void System::apply_local_damping() {
@@ -198,104 +199,105 @@ void System::gather_loads() {
   const auto n = static_cast<std::int64_t>(particles_.size());
   const std::uint32_t n_entries = offset.back();
   constexpr std::uint32_t kAhead = 16;
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::int64_t p = 0; p < n; ++p) {
-    Vec3 f = particles_.f[p], t = particles_.t[p];
-    for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
-      // Only pairs in contact after this step hold a load; the others read the zero
-      // entry 0 (the contact loop writes no load for them). Touching and apart pairs
-      // alternate at random, so an index beats a branch here.
-      const std::uint32_t c = entries[e];
-      // The loads are spread over megabytes in contact order: fetch a few ahead.
-      if (e + kAhead < n_entries) {
-        const std::uint32_t later = entries[e + kAhead];
-        __builtin_prefetch(&b_loads_[(1 + later) * touching[later]]);
+  shares_.gather.run(chunk_count(n), n > kParallelMin, [&](std::int64_t first, std::int64_t end) {
+    for (std::int64_t p = first * kParticleChunk; p < std::min(n, end * kParticleChunk); ++p) {
+      Vec3 f = particles_.f[p], t = particles_.t[p];
+      for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
+        // Only pairs in contact after this step hold a load; the others read the zero
+        // entry 0 (the contact loop writes no load for them). Touching and apart pairs
+        // alternate at random, so an index beats a branch here.
+        const std::uint32_t c = entries[e];
+        // The loads are spread over megabytes in contact order: fetch a few ahead.
+        if (e + kAhead < n_entries) {
+          const std::uint32_t later = entries[e + kAhead];
+          __builtin_prefetch(&b_loads_[(1 + later) * touching[later]]);
+        }
+        const BSideLoad& b = b_loads_[(1 + c) * touching[c]];
+        f += b.force;
+        t += b.torque;
       }
-      const BSideLoad& b = b_loads_[(1 + c) * touching[c]];
-      f += b.force;
-      t += b.torque;
+      particles_.f[p] = f;
+      particles_.t[p] = t;
     }
-    particles_.f[p] = f;
-    particles_.t[p] = t;
-  }
+  });
 }
 
 template <bool kGravity>
 bool System::kick_drift(double half_dt) {
   auto& P = particles_;
   const double dt = config_.dt;
-  const std::size_t n = P.size();
-  const std::size_t n_chunks = (n + kParticleChunk - 1) / kParticleChunk;
+  const auto n = static_cast<std::int64_t>(P.size());
   const Vec3 dv_gravity = half_dt * gravity_;
-  if constexpr (kGravity) gravity_work_chunks_.assign(n_chunks, 0.0);
+  if constexpr (kGravity) gravity_work_chunks_.assign(chunk_count(n), 0.0);
   // The Verlet list holds while no particle has moved skin/2 since it was built.
   const auto& x_build = neighbors_.x_at_build();
-  const bool listed = x_build.size() == n;
+  const bool listed = x_build.size() == P.size();
   const double limit2 = 0.25 * neighbors_.skin() * neighbors_.skin();
-  bool moved_far = !listed;
+  std::atomic<bool> moved_far = !listed;
   const MinImage min_image(box_);
-#pragma omp parallel for schedule(static) reduction(|| : moved_far) if (n > kParallelMin)
-  for (std::int64_t ch = 0; ch < static_cast<std::int64_t>(n_chunks); ++ch) {
-    double work = 0;  // m g . dx, exact for the constant force over the step
-    const std::size_t end = std::min(n, (ch + 1) * kParticleChunk);
-    for (std::size_t p = ch * kParticleChunk; p < end; ++p) {
-      if (group_[p] == 0) {  // platens move as the driver prescribes
-        P.v[p] += (half_dt * P.inv_m[p]) * P.f[p];
-        if constexpr (kGravity) P.v[p] += dv_gravity;
-        P.w[p] += (half_dt * P.inv_inertia[p]) * P.t[p];
+  shares_.drift.run(chunk_count(n), n > kParallelMin, [&](std::int64_t first, std::int64_t end) {
+    bool moved = false;
+    for (std::int64_t ch = first; ch < end; ++ch) {
+      double work = 0;  // m g . dx, exact for the constant force over the step
+      for (std::int64_t p = ch * kParticleChunk; p < std::min(n, (ch + 1) * kParticleChunk); ++p) {
+        if (group_[p] == 0) {  // platens move as the driver prescribes
+          P.v[p] += (half_dt * P.inv_m[p]) * P.f[p];
+          if constexpr (kGravity) P.v[p] += dv_gravity;
+          P.w[p] += (half_dt * P.inv_inertia[p]) * P.t[p];
+        }
+        const Vec3 dx = dt * P.v[p];
+        if constexpr (kGravity) {
+          if (group_[p] == 0) work += P.m[p] * gravity_.dot(dx);
+        }
+        P.x[p] += dx;
+        box_.wrap(P.x[p]);
+        if (listed && min_image(P.x[p] - x_build[p]).squaredNorm() > limit2) moved = true;
       }
-      const Vec3 dx = dt * P.v[p];
-      if constexpr (kGravity) {
-        if (group_[p] == 0) work += P.m[p] * gravity_.dot(dx);
-      }
-      P.x[p] += dx;
-      box_.wrap(P.x[p]);
-      if (listed && min_image(P.x[p] - x_build[p]).squaredNorm() > limit2) moved_far = true;
+      if constexpr (kGravity) gravity_work_chunks_[ch] = work;
     }
-    if constexpr (kGravity) gravity_work_chunks_[ch] = work;
-  }
+    if (moved) moved_far.store(true, std::memory_order_relaxed);
+  });
   if constexpr (kGravity) {
     for (const double w : gravity_work_chunks_) ledger_.work_gravity += w;
   }
-  return moved_far;
+  return moved_far.load();
 }
 
 template <bool kGravity>
 void System::kick_measure(double half_dt) {
   auto& P = particles_;
-  const std::size_t n = P.size();
-  const std::size_t n_chunks = (n + kParticleChunk - 1) / kParticleChunk;
+  const auto n = static_cast<std::int64_t>(P.size());
   const Vec3 dv_gravity = half_dt * gravity_;
-  kinetic_chunks_.assign(n_chunks, {0.0, 0.0});
-  bool bad = false;
-#pragma omp parallel for schedule(static) reduction(|| : bad) if (n > kParallelMin)
-  for (std::int64_t ch = 0; ch < static_cast<std::int64_t>(n_chunks); ++ch) {
-    double et = 0, er = 0;
-    const std::size_t end = std::min(n, (ch + 1) * kParticleChunk);
-    for (std::size_t p = ch * kParticleChunk; p < end; ++p) {
-      if (group_[p] == 0) {
-        P.v[p] += (half_dt * P.inv_m[p]) * P.f[p];
-        if constexpr (kGravity) P.v[p] += dv_gravity;
-        P.w[p] += (half_dt * P.inv_inertia[p]) * P.t[p];
-        et += P.m[p] * P.v[p].squaredNorm();  // platens are boundary, not system
-        er += P.inertia[p] * P.w[p].squaredNorm();
+  kinetic_chunks_.assign(chunk_count(n), {0.0, 0.0});
+  std::atomic<bool> bad = false;
+  shares_.measure.run(chunk_count(n), n > kParallelMin, [&](std::int64_t first, std::int64_t end) {
+    bool finite = true;
+    for (std::int64_t ch = first; ch < end; ++ch) {
+      double et = 0, er = 0;
+      for (std::int64_t p = ch * kParticleChunk; p < std::min(n, (ch + 1) * kParticleChunk); ++p) {
+        if (group_[p] == 0) {
+          P.v[p] += (half_dt * P.inv_m[p]) * P.f[p];
+          if constexpr (kGravity) P.v[p] += dv_gravity;
+          P.w[p] += (half_dt * P.inv_inertia[p]) * P.t[p];
+          et += P.m[p] * P.v[p].squaredNorm();  // platens are boundary, not system
+          er += P.inertia[p] * P.w[p].squaredNorm();
+        }
+        if (!std::isfinite(P.x[p].sum() + P.v[p].sum() + P.w[p].sum())) finite = false;
       }
-      if (!std::isfinite(P.x[p].sum() + P.v[p].sum() + P.w[p].sum())) bad = true;
+      kinetic_chunks_[ch] = {0.5 * et, 0.5 * er};
     }
-    kinetic_chunks_[ch] = {0.5 * et, 0.5 * er};
-  }
-  if (bad) report_non_finite();
+    if (!finite) bad.store(true, std::memory_order_relaxed);
+  });
+  if (bad.load()) report_non_finite();
 }
 
 void System::measure_kinetic() {
   const auto& P = particles_;
-  const std::size_t n = P.size();
-  const std::size_t n_chunks = (n + kParticleChunk - 1) / kParticleChunk;
-  kinetic_chunks_.assign(n_chunks, {0.0, 0.0});
-  for (std::size_t ch = 0; ch < n_chunks; ++ch) {
+  const auto n = static_cast<std::int64_t>(P.size());
+  kinetic_chunks_.assign(chunk_count(n), {0.0, 0.0});
+  for (std::int64_t ch = 0; ch < chunk_count(n); ++ch) {
     double et = 0, er = 0;
-    const std::size_t end = std::min(n, (ch + 1) * kParticleChunk);
-    for (std::size_t p = ch * kParticleChunk; p < end; ++p) {
+    for (std::int64_t p = ch * kParticleChunk; p < std::min(n, (ch + 1) * kParticleChunk); ++p) {
       if (group_[p] != 0) continue;
       et += P.m[p] * P.v[p].squaredNorm();
       er += P.inertia[p] * P.w[p].squaredNorm();

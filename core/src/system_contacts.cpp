@@ -23,10 +23,6 @@
 namespace gransweep {
 namespace {
 
-// Particles per chunk of the contact loop (rows of the pair list): the unit of work
-// and of the fixed-order energy sums.
-constexpr std::int64_t kRowChunk = 256;
-
 using Lanes = DoubleLanes;
 using LaneMask = Lanes::mask_type;
 
@@ -208,7 +204,7 @@ void System::compute_contacts(double spring_dt) {
   const auto n = static_cast<std::int64_t>(particles_.size());
   b_loads_.resize(1 + contacts.size());
   b_loads_[0] = {Vec3::Zero(), Vec3::Zero()};
-  const std::size_t n_chunks = (particles_.size() + kRowChunk - 1) / kRowChunk;
+  const std::int64_t n_chunks = chunk_count(n);
   chunks_.assign(n_chunks, ChunkSums{});
   virial_in_chunks_ = kVirial;
   auto& P = particles_;
@@ -217,11 +213,12 @@ void System::compute_contacts(double spring_dt) {
   // cache); the law reads the motion of the pairs that touch.
   packed_position_.resize(particles_.size());
   packed_motion_.resize(particles_.size());
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::int64_t p = 0; p < n; ++p) {
-    packed_position_[p] = {P.x[p], P.r[p]};
-    packed_motion_[p] = {P.v[p], P.m[p], P.w[p], 0.0};
-  }
+  shares_.pack.run(n_chunks, n > kParallelMin, [&](std::int64_t first, std::int64_t end) {
+    for (std::int64_t p = first * kParticleChunk; p < std::min(n, end * kParticleChunk); ++p) {
+      packed_position_[p] = {P.x[p], P.r[p]};
+      packed_motion_[p] = {P.v[p], P.m[p], P.w[p], 0.0};
+    }
+  });
   const PackedPosition* X = packed_position_.data();
   const PackedMotion* V = packed_motion_.data();
   const std::uint32_t* partner = neighbors_.partners().data();
@@ -235,144 +232,148 @@ void System::compute_contacts(double spring_dt) {
 
   // Rows of particles A in fixed chunks: A's loads are summed here in list order, B's
   // are left in b_loads_ for gather_loads. No two threads write the same particle.
-#pragma omp parallel for schedule(static) if (contacts.size() > 4 * kParallelMin)
-  for (std::int64_t ch = 0; ch < static_cast<std::int64_t>(n_chunks); ++ch) {
-    ChunkSums sums;
-    LaneEnergies energies;
-    PairQueue queue;
-    const auto note_worst = [&](std::uint32_t c, double ratio) {
-      if (sums.worst_contact < 0 || c < sums.worst_contact) {
-        sums.worst_contact = c;
-        sums.worst_ratio = ratio;
+  const bool parallel = contacts.size() > 4 * kParallelMin;
+  shares_.contacts.run(n_chunks, parallel, [&](std::int64_t first_chunk, std::int64_t end_chunk) {
+    for (std::int64_t ch = first_chunk; ch < end_chunk; ++ch) {
+      ChunkSums sums;
+      LaneEnergies energies;
+      PairQueue queue;
+      const auto note_worst = [&](std::uint32_t c, double ratio) {
+        if (sums.worst_contact < 0 || c < sums.worst_contact) {
+          sums.worst_contact = c;
+          sums.worst_ratio = ratio;
+        }
+      };
+
+      // The law stage: the queued pairs in packs of kLanes, then the A-side row sums.
+      const auto evaluate_queue = [&] {
+        if (queue.size == 0) return;
+        const int padded = queue.padded_size();
+        for (int e0 = 0; e0 < padded; e0 += kLanes) {
+          ContactState* st[kLanes];
+          const PackedMotion* pa[kLanes];
+          const PackedMotion* pb[kLanes];
+          for (int l = 0; l < kLanes; ++l) {
+            st[l] = &list[queue.contact[e0 + l]].state;
+            pa[l] = V + queue.a[e0 + l];
+            pb[l] = V + queue.b[e0 + l];
+          }
+          const Lanes dist2 = load(queue.dist2, e0);
+          const Lanes inv_dist = Lanes(1.0) / lane_sqrt(dist2);
+          PairOf<Lanes> in;
+          in.n = {load(queue.dx, e0) * inv_dist, load(queue.dy, e0) * inv_dist,
+                  load(queue.dz, e0) * inv_dist};
+          in.ra = gather([&](int l) { return X[queue.a[e0 + l]].r; });
+          in.rb = gather([&](int l) { return X[queue.b[e0 + l]].r; });
+          in.delta = (in.ra + in.rb) - dist2 * inv_dist;
+          // Each particle's motion is two runs of 4 doubles: {v, m} and {w, unused}.
+          const auto v_m_a = load_records4([&](int l) { return pa[l]->v.data(); });
+          const auto v_m_b = load_records4([&](int l) { return pb[l]->v.data(); });
+          const auto w_a = load_records4([&](int l) { return pa[l]->w.data(); });
+          const auto w_b = load_records4([&](int l) { return pb[l]->w.data(); });
+          in.va = {v_m_a[0], v_m_a[1], v_m_a[2]};
+          in.vb = {v_m_b[0], v_m_b[1], v_m_b[2]};
+          in.wa = {w_a[0], w_a[1], w_a[2]};
+          in.wb = {w_b[0], w_b[1], w_b[2]};
+          const Lanes& ma = v_m_a[3];
+          const Lanes& mb = v_m_b[3];
+          if constexpr (Fx::damping) {
+            in.mstar = ma * mb / (ma + mb);
+          } else {
+            in.mstar = Lanes(0.0);
+          }
+
+          StateOf<Lanes> s = gather_states(st);
+          ResultOf<Lanes> out;
+          contact_law<Fx>(law, in, spring_dt, s, out);
+
+          const int used = std::min(kLanes, queue.size - e0);
+          scatter_states(s, st, used);
+          for (int l = 0; l < used; ++l) {
+            touching[queue.contact[e0 + l]] = s.touching[l] ? 1 : 0;
+            b_loads[queue.contact[e0 + l]] = {-lane(out.force_a, l), lane(out.torque_b, l)};
+          }
+          store(out.force_a.x, queue.fx, e0);
+          store(out.force_a.y, queue.fy, e0);
+          store(out.force_a.z, queue.fz, e0);
+          store(out.torque_a.x, queue.tx, e0);
+          store(out.torque_a.y, queue.ty, e0);
+          store(out.torque_a.z, queue.tz, e0);
+          store(in.delta, queue.delta, e0);
+          if constexpr (Fx::ledger) {
+            const LaneMask in_use = Lanes([](auto l) { return static_cast<double>(l); }) <
+                                    Lanes(static_cast<double>(used));
+            energies.add(out, in_use);
+          }
+        }
+        for (int e = 0; e < queue.size; ++e) {
+          const std::uint32_t i = queue.a[e];
+          const Vec3 f(queue.fx[e], queue.fy[e], queue.fz[e]);
+          P.f[i] += f;
+          P.t[i] += Vec3(queue.tx[e], queue.ty[e], queue.tz[e]);
+          if constexpr (kVirial)
+            sums.virial += Vec3(queue.dx[e], queue.dy[e], queue.dz[e]) * f.transpose();
+          const double r_small = std::min(X[i].r, X[queue.b[e]].r);
+          if (queue.delta[e] > max_overlap * r_small)
+            note_worst(queue.contact[e], queue.delta[e] / r_small);
+        }
+        queue.size = 0;
+      };
+
+      // The geometry stage: the chunk's listed pairs, kLanes at a time through the
+      // distance test, then one by one into the queue.
+      const std::int64_t begin = ch * kParticleChunk,
+                         end = std::min<std::int64_t>(n, begin + kParticleChunk);
+      for (std::int64_t i = begin; i < end; ++i) {
+        P.f[i].setZero();
+        P.t[i].setZero();
       }
-    };
-
-    // The law stage: the queued pairs in packs of kLanes, then the A-side row sums.
-    const auto evaluate_queue = [&] {
-      if (queue.size == 0) return;
-      const int padded = queue.padded_size();
-      for (int e0 = 0; e0 < padded; e0 += kLanes) {
-        ContactState* st[kLanes];
-        const PackedMotion* pa[kLanes];
-        const PackedMotion* pb[kLanes];
-        for (int l = 0; l < kLanes; ++l) {
-          st[l] = &list[queue.contact[e0 + l]].state;
-          pa[l] = V + queue.a[e0 + l];
-          pb[l] = V + queue.b[e0 + l];
+      const std::uint32_t c_end = row[end];
+      for (std::uint32_t c0 = row[begin]; c0 < c_end; c0 += kLanes) {
+        // Past the chunk's last pair the lanes repeat it; they are not queued.
+        const auto clamped = [&](int l) { return std::min<std::uint32_t>(c0 + l, c_end - 1); };
+        const auto xa = load_records4([&](int l) { return X[owner[clamped(l)]].x.data(); });
+        const auto xb = load_records4([&](int l) { return X[partner[clamped(l)]].x.data(); });
+        alignas(64) double d[3][kLanes], dist2[kLanes], reach2[kLanes];
+        Lanes d2(0.0);
+        for (int k = 0; k < 3; ++k) {
+          const Lanes dk = min_image.along(k, xa[k] - xb[k]);
+          d2 += dk * dk;
+          dk.copy_to(d[k], stdx::vector_aligned);
         }
-        const Lanes dist2 = load(queue.dist2, e0);
-        const Lanes inv_dist = Lanes(1.0) / lane_sqrt(dist2);
-        PairOf<Lanes> in;
-        in.n = {load(queue.dx, e0) * inv_dist, load(queue.dy, e0) * inv_dist,
-                load(queue.dz, e0) * inv_dist};
-        in.ra = gather([&](int l) { return X[queue.a[e0 + l]].r; });
-        in.rb = gather([&](int l) { return X[queue.b[e0 + l]].r; });
-        in.delta = (in.ra + in.rb) - dist2 * inv_dist;
-        // Each particle's motion is two runs of 4 doubles: {v, m} and {w, unused}.
-        const auto v_m_a = load_records4([&](int l) { return pa[l]->v.data(); });
-        const auto v_m_b = load_records4([&](int l) { return pb[l]->v.data(); });
-        const auto w_a = load_records4([&](int l) { return pa[l]->w.data(); });
-        const auto w_b = load_records4([&](int l) { return pb[l]->w.data(); });
-        in.va = {v_m_a[0], v_m_a[1], v_m_a[2]};
-        in.vb = {v_m_b[0], v_m_b[1], v_m_b[2]};
-        in.wa = {w_a[0], w_a[1], w_a[2]};
-        in.wb = {w_b[0], w_b[1], w_b[2]};
-        const Lanes& ma = v_m_a[3];
-        const Lanes& mb = v_m_b[3];
-        if constexpr (Fx::damping) {
-          in.mstar = ma * mb / (ma + mb);
-        } else {
-          in.mstar = Lanes(0.0);
-        }
-
-        StateOf<Lanes> s = gather_states(st);
-        ResultOf<Lanes> out;
-        contact_law<Fx>(law, in, spring_dt, s, out);
-
-        const int used = std::min(kLanes, queue.size - e0);
-        scatter_states(s, st, used);
-        for (int l = 0; l < used; ++l) {
-          touching[queue.contact[e0 + l]] = s.touching[l] ? 1 : 0;
-          b_loads[queue.contact[e0 + l]] = {-lane(out.force_a, l), lane(out.torque_b, l)};
-        }
-        store(out.force_a.x, queue.fx, e0);
-        store(out.force_a.y, queue.fy, e0);
-        store(out.force_a.z, queue.fz, e0);
-        store(out.torque_a.x, queue.tx, e0);
-        store(out.torque_a.y, queue.ty, e0);
-        store(out.torque_a.z, queue.tz, e0);
-        store(in.delta, queue.delta, e0);
-        if constexpr (Fx::ledger) {
-          const LaneMask in_use = Lanes([](auto l) { return static_cast<double>(l); }) <
-                                  Lanes(static_cast<double>(used));
-          energies.add(out, in_use);
+        const Lanes sum_r = xa[3] + xb[3];
+        d2.copy_to(dist2, stdx::vector_aligned);
+        (sum_r * sum_r).copy_to(reach2, stdx::vector_aligned);
+        const int valid = static_cast<int>(std::min<std::uint32_t>(kLanes, c_end - c0));
+        for (int l = 0; l < valid; ++l) {
+          const std::uint32_t c = c0 + l;
+          if (dist2[l] == 0.0) [[unlikely]] {  // no normal can be defined: an unbounded overlap
+            note_worst(c, std::numeric_limits<double>::infinity());
+            continue;
+          }
+          // Touching and apart pairs alternate at random along a row, so the queue is
+          // appended to without a branch: every pair is written at the end, and only the
+          // ones that touch or did touch advance it. Apart pairs write no load at all
+          // (gather_loads reads the zero entry for them).
+          const std::uint32_t queued =
+              static_cast<std::uint32_t>(dist2[l] < reach2[l]) | touching[c];
+          const std::uint32_t j = partner[c];
+          queue.write(c, owner[c], j, d[0][l], d[1][l], d[2][l], dist2[l]);
+          queue.size += static_cast<int>(queued);
+          // The law stage reads the whole record and B's motion a few dozen pairs later.
+          // (Apart pairs prefetch record 0 and particle 0, which stay in cache: no branch.)
+          const char* record = reinterpret_cast<const char*>(list + c * queued);
+          __builtin_prefetch(record);
+          __builtin_prefetch(record + 64);
+          __builtin_prefetch(V + j * queued);
+          if (queue.full()) evaluate_queue();
         }
       }
-      for (int e = 0; e < queue.size; ++e) {
-        const std::uint32_t i = queue.a[e];
-        const Vec3 f(queue.fx[e], queue.fy[e], queue.fz[e]);
-        P.f[i] += f;
-        P.t[i] += Vec3(queue.tx[e], queue.ty[e], queue.tz[e]);
-        if constexpr (kVirial)
-          sums.virial += Vec3(queue.dx[e], queue.dy[e], queue.dz[e]) * f.transpose();
-        const double r_small = std::min(X[i].r, X[queue.b[e]].r);
-        if (queue.delta[e] > max_overlap * r_small)
-          note_worst(queue.contact[e], queue.delta[e] / r_small);
-      }
-      queue.size = 0;
-    };
-
-    // The geometry stage: the chunk's listed pairs, kLanes at a time through the
-    // distance test, then one by one into the queue.
-    const std::int64_t begin = ch * kRowChunk, end = std::min<std::int64_t>(n, begin + kRowChunk);
-    for (std::int64_t i = begin; i < end; ++i) {
-      P.f[i].setZero();
-      P.t[i].setZero();
+      evaluate_queue();
+      if constexpr (Fx::ledger) energies.reduce_into(sums);
+      chunks_[ch] = sums;
     }
-    const std::uint32_t c_end = row[end];
-    for (std::uint32_t c0 = row[begin]; c0 < c_end; c0 += kLanes) {
-      // Past the chunk's last pair the lanes repeat it; they are not queued.
-      const auto clamped = [&](int l) { return std::min<std::uint32_t>(c0 + l, c_end - 1); };
-      const auto xa = load_records4([&](int l) { return X[owner[clamped(l)]].x.data(); });
-      const auto xb = load_records4([&](int l) { return X[partner[clamped(l)]].x.data(); });
-      alignas(64) double d[3][kLanes], dist2[kLanes], reach2[kLanes];
-      Lanes d2(0.0);
-      for (int k = 0; k < 3; ++k) {
-        const Lanes dk = min_image.along(k, xa[k] - xb[k]);
-        d2 += dk * dk;
-        dk.copy_to(d[k], stdx::vector_aligned);
-      }
-      const Lanes sum_r = xa[3] + xb[3];
-      d2.copy_to(dist2, stdx::vector_aligned);
-      (sum_r * sum_r).copy_to(reach2, stdx::vector_aligned);
-      const int valid = static_cast<int>(std::min<std::uint32_t>(kLanes, c_end - c0));
-      for (int l = 0; l < valid; ++l) {
-        const std::uint32_t c = c0 + l;
-        if (dist2[l] == 0.0) [[unlikely]] {  // no normal can be defined: an unbounded overlap
-          note_worst(c, std::numeric_limits<double>::infinity());
-          continue;
-        }
-        // Touching and apart pairs alternate at random along a row, so the queue is
-        // appended to without a branch: every pair is written at the end, and only the
-        // ones that touch or did touch advance it. Apart pairs write no load at all
-        // (gather_loads reads the zero entry for them).
-        const std::uint32_t queued = static_cast<std::uint32_t>(dist2[l] < reach2[l]) | touching[c];
-        const std::uint32_t j = partner[c];
-        queue.write(c, owner[c], j, d[0][l], d[1][l], d[2][l], dist2[l]);
-        queue.size += static_cast<int>(queued);
-        // The law stage reads the whole record and B's motion a few dozen pairs later.
-        // (Apart pairs prefetch record 0 and particle 0, which stay in cache: no branch.)
-        const char* record = reinterpret_cast<const char*>(list + c * queued);
-        __builtin_prefetch(record);
-        __builtin_prefetch(record + 64);
-        __builtin_prefetch(V + j * queued);
-        if (queue.full()) evaluate_queue();
-      }
-    }
-    evaluate_queue();
-    if constexpr (Fx::ledger) energies.reduce_into(sums);
-    chunks_[ch] = sums;
-  }
+  });
 
   for (const auto& s : chunks_) {
     if (s.worst_contact < 0) continue;

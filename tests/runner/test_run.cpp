@@ -508,7 +508,7 @@ TEST(DemSweepRun, InvalidJobFailsAndRetryRequeues) {
 TEST(DemSweepRun, SigtermStopsGracefully) {
   ScratchDir dir;
   const fs::path db = dir / "c.db";
-  submit(write_spec(dir, "long", free_base(0.02), {{"/contact/mu_p", {0.1, 0.2, 0.3}}}), db, dir);
+  submit(write_spec(dir, "long", free_base(0.5), {{"/contact/mu_p", {0.1, 0.2, 0.3}}}), db, dir);
   const pid_t runner = spawn_dem_sweep(run_args(db, 2), dir / "run.log");
   Db d(db);
   const auto deadline = Clock::now() + std::chrono::seconds(10);
@@ -536,7 +536,7 @@ TEST(DemSweepRun, SigtermStopsGracefully) {
 TEST(DemSweepRun, CancelStopsTheCampaign) {
   ScratchDir dir;
   const fs::path db = dir / "c.db";
-  submit(write_spec(dir, "long", free_base(0.02), {{"/contact/mu_p", {0.1, 0.2, 0.3}}}), db, dir);
+  submit(write_spec(dir, "long", free_base(0.5), {{"/contact/mu_p", {0.1, 0.2, 0.3}}}), db, dir);
   const pid_t runner = spawn_dem_sweep(run_args(db, 2, {"--quiet"}), dir / "run.log");
   Db d(db);
   const auto deadline = Clock::now() + std::chrono::seconds(10);
@@ -562,7 +562,10 @@ TEST(DemSweepRun, CancelledWorkerThatFinishesAnywayStaysCancelled) {
   submit(write_spec(dir, "one", free_base(0.004), {{"/contact/mu_p", {0.3}}}), db, dir);
   fs::create_directories(dir / "fake");
   const fs::path fake = dir / "fake" / "dem-run";
-  write_file(fake, "#!/bin/sh\ntrap '' TERM\n\"" + std::string(DEM_RUN_PATH) + "\" \"$@\"\n");
+  // The pause holds the job in 'running' until the cancel has come (the run itself takes
+  // a fraction of a second); sleep and dem-run inherit the ignored SIGTERM.
+  write_file(fake,
+             "#!/bin/sh\ntrap '' TERM\nsleep 1\n\"" + std::string(DEM_RUN_PATH) + "\" \"$@\"\n");
   fs::permissions(fake, fs::perms::owner_all);
   const pid_t runner =
       spawn_dem_sweep(run_args(db, 1, {"--quiet", "--dem-run", fake.string()}), dir / "run.log");

@@ -14,6 +14,7 @@
 #include "gransweep/contact_params.hpp"
 #include "gransweep/energy_ledger.hpp"
 #include "gransweep/neighbor_list.hpp"
+#include "gransweep/parallel.hpp"
 #include "gransweep/particles.hpp"
 #include "gransweep/system_state.hpp"
 
@@ -35,6 +36,8 @@ struct StepPhaseTimes {
   double contacts = 0;   // the contact law over the pair list
   double gather = 0;     // summing contact loads per particle
   double ledger = 0;     // kinetic energy and ledger sums
+  // Thread-seconds spent waiting at the ends of parallel loops for the busiest thread.
+  double thread_idle = 0;
 };
 
 // Counts of the contacts that touch now.
@@ -203,6 +206,14 @@ class System {
     Eigen::Matrix3d virial = Eigen::Matrix3d::Zero();  // only with virial tracking
   };
   std::vector<ChunkSums> chunks_;
+  // Each thread's particle chunks in each parallel loop of the step.
+  struct LoopShares {
+    ChunkShares pack, contacts, gather, drift, measure;
+    double idle_seconds() const {
+      return pack.idle_seconds() + contacts.idle_seconds() + gather.idle_seconds() +
+             drift.idle_seconds() + measure.idle_seconds();
+    }
+  } shares_;
 };
 
 }  // namespace gransweep
