@@ -2,6 +2,10 @@
 // packings up to size ratio 10, through many rebuilds, periodic and open axes.
 #include <gtest/gtest.h>
 
+#include <map>
+#include <random>
+#include <set>
+
 #include "test_support.hpp"
 
 namespace gransweep::testing {
@@ -64,6 +68,85 @@ TEST(NeighborList, TinyPeriodicBoxWithFewCellsPerAxis) {
   g.speed = 3.0;
   g.seed = 5;
   expect_contacts_match_brute_force(g, 20000, 100, 20);
+}
+
+}  // namespace
+}  // namespace gransweep::testing
+
+namespace gransweep::testing {
+namespace {
+
+// A rebuild carries every listed pair's state over by (i, j), starts new pairs fresh,
+// counts the touching pairs that left, and keeps the compact index arrays in step with
+// the list. Above kParallelMin particles, so the rows merge on several threads.
+TEST(NeighborList, RebuildCarriesStatesByPairAndCountsDroppedLoadedPairs) {
+  auto [box, particles] = make_gas({.count = 3000,
+                                    .r_min = 60e-6,
+                                    .r_max = 120e-6,
+                                    .solid_fraction = 0.3,
+                                    .speed = 0.0,
+                                    .spin = 0.0,
+                                    .seed = 5});
+  NeighborList list(40e-6);
+  list.rebuild(box, particles);
+  // Mark each listed pair by its indices; every third one as touching.
+  const auto mark = [](const Contact& k) { return 1e6 * k.i + k.j; };
+  for (std::size_t c = 0; c < list.contacts().size(); ++c) {
+    Contact& k = list.contacts()[c];
+    k.state.delta_max = mark(k);
+    k.state.touching = c % 3 == 0;
+  }
+  std::map<std::pair<int, int>, bool> before;
+  for (const Contact& k : list.contacts()) before[{k.i, k.j}] = k.state.touching;
+
+  // Move every particle by up to 60 um: pairs leave and enter the list.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-35e-6, 35e-6);
+  for (auto& x : particles.x) {
+    x += Vec3(u(rng), u(rng), u(rng));
+    box.wrap(x);
+  }
+  const std::size_t dropped = list.rebuild(box, particles);
+
+  std::size_t kept = 0, fresh = 0, expected_dropped = 0;
+  std::set<std::pair<int, int>> after;
+  for (const Contact& k : list.contacts()) {
+    after.insert({k.i, k.j});
+    const auto was = before.find({k.i, k.j});
+    if (was != before.end()) {
+      ++kept;
+      EXPECT_EQ(k.state.delta_max, mark(k));
+      EXPECT_EQ(k.state.touching, was->second);
+    } else {
+      ++fresh;
+      EXPECT_EQ(k.state.delta_max, 0.0);
+      EXPECT_FALSE(k.state.touching);
+    }
+  }
+  for (const auto& [pair, touching] : before)
+    if (touching && !after.count(pair)) ++expected_dropped;
+  EXPECT_GT(kept, 1000u);
+  EXPECT_GT(fresh, 100u);
+  EXPECT_GT(expected_dropped, 10u);
+  EXPECT_EQ(dropped, expected_dropped);
+
+  // The list is in (i, j) order and the index arrays agree with it.
+  const auto& contacts = list.contacts();
+  EXPECT_TRUE(std::is_sorted(contacts.begin(), contacts.end(), [](const auto& a, const auto& b) {
+    return std::pair(a.i, a.j) < std::pair(b.i, b.j);
+  }));
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    ASSERT_EQ(list.partners()[c], static_cast<std::uint32_t>(contacts[c].j));
+    ASSERT_EQ(list.owners()[c], static_cast<std::uint32_t>(contacts[c].i));
+    ASSERT_EQ(list.touching_flags()[c], contacts[c].state.touching ? 1 : 0);
+  }
+  for (std::size_t p = 0; p < particles.size(); ++p) {
+    for (std::uint32_t c = list.row_offset()[p]; c < list.row_offset()[p + 1]; ++c)
+      ASSERT_EQ(contacts[c].i, static_cast<int>(p));
+    for (std::uint32_t e = list.b_offset()[p]; e < list.b_offset()[p + 1]; ++e)
+      ASSERT_EQ(contacts[list.b_contacts()[e]].j, static_cast<int>(p));
+  }
+  EXPECT_EQ(list.b_offset().back(), contacts.size());
 }
 
 }  // namespace

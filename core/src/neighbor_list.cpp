@@ -94,7 +94,8 @@ void NeighborList::restore(std::vector<Contact> contacts, std::vector<Vec3> x_at
   contacts_ = std::move(contacts);
   x_at_build_ = std::move(x_at_build);
   builds_ = builds;
-  build_index(n_particles);
+  index_rows(n_particles);
+  index_b_side(n_particles);
 }
 
 std::size_t NeighborList::rebuild(const Box& box, const Particles& particles,
@@ -120,8 +121,10 @@ std::size_t NeighborList::rebuild(const Box& box, const Particles& particles,
       cell_items[fill[cell_of[p]]++] = static_cast<std::uint32_t>(p);
   }
 
-  // Neighbours j > i of each particle, sorted, found independently per particle.
-  std::vector<std::vector<std::int32_t>> partners(n);
+  // Neighbours j > i of each particle, sorted, found independently per particle. The
+  // lists are kept from build to build, so after the first few no allocation is left.
+  auto& partners = partners_scratch_;
+  partners.resize(n);
 #pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
     const Vec3& xi = particles.x[i];
@@ -131,6 +134,7 @@ std::size_t NeighborList::rebuild(const Box& box, const Particles& particles,
     for (int k = 0; k < 3; ++k)
       count[k] = neighbour_cells(grid, box, k, grid.axis_index(k, xi[k]), near[k]);
     auto& mine = partners[i];
+    mine.clear();
     for (int c = 0; c < count[2]; ++c)
       for (int b = 0; b < count[1]; ++b)
         for (int a = 0; a < count[0]; ++a) {
@@ -146,51 +150,59 @@ std::size_t NeighborList::rebuild(const Box& box, const Particles& particles,
     std::sort(mine.begin(), mine.end());
   }
 
-  // New list in (i, j) order; carry over the history of pairs that were listed before.
-  std::vector<Contact> fresh;
-  std::size_t total = 0;
-  for (const auto& list : partners) total += list.size();
-  fresh.reserve(total);
-  std::size_t old = 0, dropped_with_load = 0;
-  auto key = [](std::int64_t i, std::int64_t j) { return (i << 32) | j; };
-  for (std::size_t i = 0; i < n; ++i) {
+  // The new list in (i, j) order, row by row in parallel: each row merges its sorted
+  // partners with the same row of the old list, carrying over the state of pairs that
+  // stay listed. It is written into the spare list, whose memory is mapped already.
+  std::vector<std::uint32_t> row(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    row[i + 1] = row[i] + static_cast<std::uint32_t>(partners[i].size());
+  const bool old_rows = row_offset_.size() == n + 1;
+  std::vector<Contact>& fresh = spare_contacts_;
+  fresh.resize(row[n]);
+  partner_.resize(row[n]);
+  owner_.resize(row[n]);
+  touching_.resize(row[n]);
+  std::size_t dropped_with_load = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : dropped_with_load) \
+    if (n > kParallelMin)
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+    std::uint32_t old = old_rows ? row_offset_[i] : 0;
+    const std::uint32_t old_end = old_rows ? row_offset_[i + 1] : 0;
+    std::uint32_t c = row[i];
     for (const std::int32_t j : partners[i]) {
-      const std::int64_t k = key(static_cast<std::int64_t>(i), j);
-      while (old < contacts_.size() && key(contacts_[old].i, contacts_[old].j) < k) {
+      while (old < old_end && contacts_[old].j < j) {
         if (contacts_[old].state.touching) ++dropped_with_load;
         ++old;
       }
-      Contact c{static_cast<std::int32_t>(i), j, ContactState{}};
-      if (old < contacts_.size() && key(contacts_[old].i, contacts_[old].j) == k) {
-        c.state = contacts_[old++].state;
+      Contact& k = fresh[c];
+      k.i = static_cast<std::int32_t>(i);
+      k.j = j;
+      if (old < old_end && contacts_[old].j == j) {
+        k.state = contacts_[old++].state;
+      } else {
+        k.state = ContactState{};
       }
-      fresh.push_back(c);
+      partner_[c] = static_cast<std::uint32_t>(j);
+      owner_[c] = static_cast<std::uint32_t>(i);
+      touching_[c] = k.state.touching ? 1 : 0;
+      ++c;
+    }
+    for (; old < old_end; ++old) {
+      if (contacts_[old].state.touching) ++dropped_with_load;
     }
   }
-  for (; old < contacts_.size(); ++old) {
-    if (contacts_[old].state.touching) ++dropped_with_load;
-  }
-  contacts_ = std::move(fresh);
+  std::swap(contacts_, spare_contacts_);
+  row_offset_ = std::move(row);
   x_at_build_ = particles.x;
-  build_index(n);
+  index_b_side(n);
   ++builds_;
   return dropped_with_load;
 }
 
-void NeighborList::build_index(std::size_t n_particles) {
+void NeighborList::index_rows(std::size_t n_particles) {
   row_offset_.assign(n_particles + 1, 0);
-  b_offset_.assign(n_particles + 1, 0);
-  for (const auto& c : contacts_) {
-    ++row_offset_[c.i + 1];
-    ++b_offset_[c.j + 1];
-  }
-  for (std::size_t p = 0; p < n_particles; ++p) {
-    row_offset_[p + 1] += row_offset_[p];
-    b_offset_[p + 1] += b_offset_[p];
-  }
-  b_contacts_.resize(b_offset_.back());
-  std::vector<std::uint32_t> fill(b_offset_.begin(), b_offset_.end() - 1);
-  for (std::uint32_t c = 0; c < contacts_.size(); ++c) b_contacts_[fill[contacts_[c].j]++] = c;
+  for (const auto& c : contacts_) ++row_offset_[c.i + 1];
+  for (std::size_t p = 0; p < n_particles; ++p) row_offset_[p + 1] += row_offset_[p];
   partner_.resize(contacts_.size());
   owner_.resize(contacts_.size());
   touching_.resize(contacts_.size());
@@ -199,6 +211,15 @@ void NeighborList::build_index(std::size_t n_particles) {
     owner_[c] = static_cast<std::uint32_t>(contacts_[c].i);
     touching_[c] = contacts_[c].state.touching ? 1 : 0;
   }
+}
+
+void NeighborList::index_b_side(std::size_t n_particles) {
+  b_offset_.assign(n_particles + 1, 0);
+  for (const std::uint32_t j : partner_) ++b_offset_[j + 1];
+  for (std::size_t p = 0; p < n_particles; ++p) b_offset_[p + 1] += b_offset_[p];
+  b_contacts_.resize(b_offset_.back());
+  std::vector<std::uint32_t> fill(b_offset_.begin(), b_offset_.end() - 1);
+  for (std::uint32_t c = 0; c < partner_.size(); ++c) b_contacts_[fill[partner_[c]]++] = c;
 }
 
 }  // namespace gransweep

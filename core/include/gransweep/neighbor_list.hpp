@@ -61,10 +61,16 @@ class NeighborList {
   std::size_t builds() const { return builds_; }
 
  private:
-  void build_index(std::size_t n_particles);
+  // row_offset_, partner_, owner_ and touching_ from contacts_ (after a restore).
+  void index_rows(std::size_t n_particles);
+  // b_offset_ and b_contacts_ from partner_.
+  void index_b_side(std::size_t n_particles);
 
   double skin_;
   std::vector<Contact> contacts_;
+  // Kept for the next rebuild: the list before the last one, and the partner lists.
+  std::vector<Contact> spare_contacts_;
+  std::vector<std::vector<std::int32_t>> partners_scratch_;
   std::vector<Vec3> x_at_build_;
   std::vector<std::uint32_t> row_offset_;
   std::vector<std::uint32_t> b_offset_;
