@@ -193,15 +193,21 @@ void System::apply_local_damping() {
 }
 
 void System::gather_loads() {
-  const auto& offset = neighbors_.b_offset();
-  const auto& entries = neighbors_.b_contacts();
-  const std::uint8_t* touching = neighbors_.touching_flags().data();
   const auto n = static_cast<std::int64_t>(particles_.size());
-  const std::uint32_t n_entries = offset.back();
+  const std::uint32_t n_entries = neighbors_.b_offset().back();
   constexpr std::uint32_t kAhead = 16;
   shares_.gather.run(chunk_count(n), n > kParallelMin, [&](std::int64_t first, std::int64_t end) {
-    for (std::int64_t p = first * kParticleChunk; p < std::min(n, end * kParticleChunk); ++p) {
-      Vec3 f = particles_.f[p], t = particles_.t[p];
+    // Plain pointers held in registers: through the captured containers the compiler
+    // reloads each array's address per particle (14 % more instructions, callgrind).
+    const std::uint32_t* const offset = neighbors_.b_offset().data();
+    const std::uint32_t* const entries = neighbors_.b_contacts().data();
+    const std::uint8_t* const touching = neighbors_.touching_flags().data();
+    const BSideLoad* const loads = b_loads_.data();
+    Vec3* const force = particles_.f.data();
+    Vec3* const torque = particles_.t.data();
+    const std::int64_t stop = std::min(n, end * kParticleChunk);
+    for (std::int64_t p = first * kParticleChunk; p < stop; ++p) {
+      Vec3 f = force[p], t = torque[p];
       for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
         // Only pairs in contact after this step hold a load; the others read the zero
         // entry 0 (the contact loop writes no load for them). Touching and apart pairs
@@ -210,48 +216,73 @@ void System::gather_loads() {
         // The loads are spread over megabytes in contact order: fetch a few ahead.
         if (e + kAhead < n_entries) {
           const std::uint32_t later = entries[e + kAhead];
-          __builtin_prefetch(&b_loads_[(1 + later) * touching[later]]);
+          __builtin_prefetch(&loads[(1 + later) * touching[later]]);
         }
-        const BSideLoad& b = b_loads_[(1 + c) * touching[c]];
+        const BSideLoad& b = loads[(1 + c) * touching[c]];
         f += b.force;
         t += b.torque;
       }
-      particles_.f[p] = f;
-      particles_.t[p] = t;
+      force[p] = f;
+      torque[p] = t;
     }
   });
 }
 
+// What the kicks read and write of the particles, as plain pointers held in registers
+// (through Particles' vectors the compiler reloads each address per particle: 20-26 %
+// more instructions in the kick loops, callgrind).
+struct System::KickArrays {
+  Vec3 *x, *v, *w;
+  const Vec3 *f, *t;
+  const double *m, *inv_m, *inertia, *inv_inertia;
+  const std::uint8_t* group;
+
+  KickArrays(Particles& P, const std::vector<std::uint8_t>& g)
+      : x(P.x.data()),
+        v(P.v.data()),
+        w(P.w.data()),
+        f(P.f.data()),
+        t(P.t.data()),
+        m(P.m.data()),
+        inv_m(P.inv_m.data()),
+        inertia(P.inertia.data()),
+        inv_inertia(P.inv_inertia.data()),
+        group(g.data()) {}
+};
+
 template <bool kGravity>
 bool System::kick_drift(double half_dt) {
-  auto& P = particles_;
   const double dt = config_.dt;
-  const auto n = static_cast<std::int64_t>(P.size());
+  const auto n = static_cast<std::int64_t>(particles_.size());
   const Vec3 dv_gravity = half_dt * gravity_;
   if constexpr (kGravity) gravity_work_chunks_.assign(chunk_count(n), 0.0);
   // The Verlet list holds while no particle has moved skin/2 since it was built.
   const auto& x_build = neighbors_.x_at_build();
-  const bool listed = x_build.size() == P.size();
+  const bool listed = x_build.size() == particles_.size();
   const double limit2 = 0.25 * neighbors_.skin() * neighbors_.skin();
   std::atomic<bool> moved_far = !listed;
   const MinImage min_image(box_);
   shares_.drift.run(chunk_count(n), n > kParallelMin, [&](std::int64_t first, std::int64_t end) {
+    const KickArrays a(particles_, group_);
+    const Vec3* const x0 = x_build.data();
+    const Box box = box_;
     bool moved = false;
     for (std::int64_t ch = first; ch < end; ++ch) {
       double work = 0;  // m g . dx, exact for the constant force over the step
-      for (std::int64_t p = ch * kParticleChunk; p < std::min(n, (ch + 1) * kParticleChunk); ++p) {
-        if (group_[p] == 0) {  // platens move as the driver prescribes
-          P.v[p] += (half_dt * P.inv_m[p]) * P.f[p];
-          if constexpr (kGravity) P.v[p] += dv_gravity;
-          P.w[p] += (half_dt * P.inv_inertia[p]) * P.t[p];
+      const std::int64_t stop = std::min(n, (ch + 1) * kParticleChunk);
+      for (std::int64_t p = ch * kParticleChunk; p < stop; ++p) {
+        if (a.group[p] == 0) {  // platens move as the driver prescribes
+          a.v[p] += (half_dt * a.inv_m[p]) * a.f[p];
+          if constexpr (kGravity) a.v[p] += dv_gravity;
+          a.w[p] += (half_dt * a.inv_inertia[p]) * a.t[p];
         }
-        const Vec3 dx = dt * P.v[p];
+        const Vec3 dx = dt * a.v[p];
         if constexpr (kGravity) {
-          if (group_[p] == 0) work += P.m[p] * gravity_.dot(dx);
+          if (a.group[p] == 0) work += a.m[p] * gravity_.dot(dx);
         }
-        P.x[p] += dx;
-        box_.wrap(P.x[p]);
-        if (listed && min_image(P.x[p] - x_build[p]).squaredNorm() > limit2) moved = true;
+        a.x[p] += dx;
+        box.wrap(a.x[p]);
+        if (listed && min_image(a.x[p] - x0[p]).squaredNorm() > limit2) moved = true;
       }
       if constexpr (kGravity) gravity_work_chunks_[ch] = work;
     }
@@ -265,24 +296,25 @@ bool System::kick_drift(double half_dt) {
 
 template <bool kGravity>
 void System::kick_measure(double half_dt) {
-  auto& P = particles_;
-  const auto n = static_cast<std::int64_t>(P.size());
+  const auto n = static_cast<std::int64_t>(particles_.size());
   const Vec3 dv_gravity = half_dt * gravity_;
   kinetic_chunks_.assign(chunk_count(n), {0.0, 0.0});
   std::atomic<bool> bad = false;
   shares_.measure.run(chunk_count(n), n > kParallelMin, [&](std::int64_t first, std::int64_t end) {
+    const KickArrays a(particles_, group_);
     bool finite = true;
     for (std::int64_t ch = first; ch < end; ++ch) {
       double et = 0, er = 0;
-      for (std::int64_t p = ch * kParticleChunk; p < std::min(n, (ch + 1) * kParticleChunk); ++p) {
-        if (group_[p] == 0) {
-          P.v[p] += (half_dt * P.inv_m[p]) * P.f[p];
-          if constexpr (kGravity) P.v[p] += dv_gravity;
-          P.w[p] += (half_dt * P.inv_inertia[p]) * P.t[p];
-          et += P.m[p] * P.v[p].squaredNorm();  // platens are boundary, not system
-          er += P.inertia[p] * P.w[p].squaredNorm();
+      const std::int64_t stop = std::min(n, (ch + 1) * kParticleChunk);
+      for (std::int64_t p = ch * kParticleChunk; p < stop; ++p) {
+        if (a.group[p] == 0) {
+          a.v[p] += (half_dt * a.inv_m[p]) * a.f[p];
+          if constexpr (kGravity) a.v[p] += dv_gravity;
+          a.w[p] += (half_dt * a.inv_inertia[p]) * a.t[p];
+          et += a.m[p] * a.v[p].squaredNorm();  // platens are boundary, not system
+          er += a.inertia[p] * a.w[p].squaredNorm();
         }
-        if (!std::isfinite(P.x[p].sum() + P.v[p].sum() + P.w[p].sum())) finite = false;
+        if (!std::isfinite(a.x[p].sum() + a.v[p].sum() + a.w[p].sum())) finite = false;
       }
       kinetic_chunks_[ch] = {0.5 * et, 0.5 * er};
     }

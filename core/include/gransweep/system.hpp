@@ -133,6 +133,7 @@ class System {
   // The per-particle work of a step, in two passes (parallel regions) instead of one per
   // task: a busy machine makes every region's barrier expensive.
   // First: half kick, drift, gravity work; returns whether the list must be rebuilt.
+  struct KickArrays;
   template <bool kGravity>
   bool kick_drift(double half_dt);
   // Second: half kick, finiteness check, kinetic energy (into kinetic_chunks_).
@@ -169,10 +170,11 @@ class System {
   std::vector<BSideLoad> b_loads_;
   // What the contact loop reads of a particle, packed (see compute_contacts): position
   // and radius for every listed pair's distance test, motion for the touching ones.
-  struct alignas(32) PackedPosition {
+  struct alignas(32) PackedPosition {  // one run of 4 doubles for the distance tests
     Vec3 x;
     double r;
   };
+  static_assert(offsetof(PackedPosition, r) == 24 && sizeof(PackedPosition) == 32);
   struct alignas(64) PackedMotion {  // two runs of 4 doubles for the contact loop
     Vec3 v;
     double m;
