@@ -131,6 +131,47 @@ TEST(ContactLaw, OpeningContactBooksItsStoredEnergyAsDissipated) {
   EXPECT_NEAR(d.dissipated().tangential, held, 1e-9 * held);
 }
 
+// The paper's eq. 21 read literally (the tangential_limit_work diagnostic), step by step
+// against its two lines: a step that crosses the limit books the elastic area up to it and
+// nothing of the slip beyond; a step that starts at the limit books f_limit times the
+// increment along the spring's stretch, which is negative when it unloads.
+TEST(ContactLaw, TangentialLimitWorkFollowsThePapersEq21) {
+  Driver d;
+  d.p.mu_r = d.p.mu_tw = 0;
+  const double delta = 1e-6, limit = d.p.mu_p * d.p.kn * delta, ks = d.p.ks;
+  PairInput in = pair_at(delta);
+  // From rest, one step three elastic lengths long: line 2 with f_s^1 = 0.
+  in.va = Vec3(3 * limit / ks / d.dt, 0, 0);
+  ContactResult out = d.step(in);
+  ASSERT_TRUE(d.s.sliding);
+  EXPECT_NEAR(out.tangential_limit_work, 0.5 * limit * limit / ks, 1e-12 * limit * limit / ks);
+  EXPECT_NEAR(d.dissipated().tangential, limit * limit / ks, 1e-9 * limit * limit / ks);
+  // Starting at the limit: line 1, f_limit (delta^2 - delta^1) along the stretch ...
+  const double small = 0.01 * limit / ks;
+  in.va = Vec3(small / d.dt, 0, 0);
+  out = d.step(in);
+  EXPECT_NEAR(out.tangential_limit_work, limit * small, 1e-9 * limit * small);
+  // ... zero across it ...
+  in.va = Vec3(0, small / d.dt, 0);
+  out = d.step(in);
+  EXPECT_NEAR(out.tangential_limit_work, 0.0, 1e-9 * limit * small);
+  // ... and negative back along it, where the ledger books no dissipation.
+  const ModeEnergies before = d.dissipated();
+  in.va = Vec3(d.s.ft.normalized()) * (small / d.dt);
+  out = d.step(in);
+  EXPECT_FALSE(d.s.sliding);
+  EXPECT_NEAR(out.tangential_limit_work, -limit * small, 1e-6 * limit * small);
+  EXPECT_NEAR(d.dissipated().tangential, before.tangential, 1e-9 * limit * small);
+  // Below the limit and staying there: nothing.
+  out = d.step(in);
+  EXPECT_EQ(out.tangential_limit_work, 0.0);
+  // Without friction the limit is zero and so is every booking.
+  Driver frictionless;
+  frictionless.p.mu_p = frictionless.p.mu_r = frictionless.p.mu_tw = 0;
+  in.va = Vec3(0.01, 0, 0);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(frictionless.step(in).tangential_limit_work, 0.0);
+}
+
 // A touching pair in rigid rotation: the tangential spring turns with the pair, keeps
 // its length (and so its stored energy) and nothing is dissipated.
 TEST(ContactLaw, RigidRotationIsObjective) {

@@ -89,6 +89,7 @@ SystemState make_state(int n_particles = 4, bool with_contacts = true) {
   l.damped_normal = 1e-300;
   l.damped_tangential = -2e-300;
   l.normal_loading_work = 9.0 / 7.0;
+  l.tangential_limit_work = -5.0 / 11.0;
   l.max_abs_residual = 5e-17;
   l.max_scale = 1.25;
   return s;
@@ -162,6 +163,7 @@ void expect_same_state(const SystemState& a, const SystemState& b) {
   EXPECT_TRUE(same_bits(la.damped_normal, lb.damped_normal));
   EXPECT_TRUE(same_bits(la.damped_tangential, lb.damped_tangential));
   EXPECT_TRUE(same_bits(la.normal_loading_work, lb.normal_loading_work));
+  EXPECT_TRUE(same_bits(la.tangential_limit_work, lb.tangential_limit_work));
   EXPECT_TRUE(same_bits(la.max_abs_residual, lb.max_abs_residual));
   EXPECT_TRUE(same_bits(la.max_scale, lb.max_scale));
 }

@@ -26,7 +26,7 @@ constexpr int kFormatVersion = 1;
 
 // Lossless means every field is in the file: these fail to compile when a field is added
 // to one of the structs, so that it gets added to the layout (and the test) too.
-static_assert(sizeof(EnergyLedger) == 22 * sizeof(double), "update for_each_ledger_field");
+static_assert(sizeof(EnergyLedger) == 23 * sizeof(double), "update for_each_ledger_field");
 // ContactState::sliding is not written: it is derived, and set again by the next step.
 static_assert(sizeof(ContactState) == 15 * sizeof(double), "update the contact datasets");
 static_assert(sizeof(Particles) == 10 * sizeof(std::vector<double>), "update G/particles");
@@ -279,6 +279,7 @@ void for_each_ledger_field(L& l, F1 scalar, F4 modes) {
   scalar("damped_normal", l.damped_normal);
   scalar("damped_tangential", l.damped_tangential);
   scalar("normal_loading_work", l.normal_loading_work);
+  scalar("tangential_limit_work", l.tangential_limit_work);
   scalar("max_abs_residual", l.max_abs_residual);
   scalar("max_scale", l.max_scale);
 }
@@ -300,7 +301,9 @@ EnergyLedger read_ledger(const H5::Group& g) {
       [&](const char* n, double& v) {
         // Files written before these diagnostics existed lack them: read as zero.
         const std::string name = n;
-        if ((name == "work_gravity" || name == "normal_loading_work") && !g.attrExists(n))
+        if ((name == "work_gravity" || name == "normal_loading_work" ||
+             name == "tangential_limit_work") &&
+            !g.attrExists(n))
           return void(v = 0);
         read_attr(g, n, &v);
       },

@@ -46,6 +46,10 @@ const ColumnDoc kColumns[] = {
     {"normal_loading_work", "J",
      "normal spring work over the steps in which the overlap grew, cumulative (what the "
      "paper's eq. 20 books as normal dissipation; not part of the balance)"},
+    {"tangential_limit_work", "J",
+     "the paper's eq. 21 read literally, cumulative: f_limit times the displacement "
+     "increment of steps that start at the Coulomb limit, plus the elastic area up to the "
+     "limit on steps that reach it (not part of the balance)"},
     {"residual", "J", "energy balance residual"},
     {"coordination", "1", "contacts per free particle (a platen contact counts once)"},
     {"sliding_fraction", "1", "fraction of contacts at their Coulomb limit"},
@@ -122,6 +126,7 @@ void ShearSeries::append(const ShearSample& s) {
                            L.damped_normal,
                            L.damped_tangential,
                            L.normal_loading_work,
+                           L.tangential_limit_work,
                            L.residual(),
                            s.coordination,
                            s.sliding_fraction,
@@ -150,9 +155,11 @@ ShearSeries ShearSeries::from_arrays(const std::map<std::string, std::vector<dou
     auto it = arrays.find(c.name);
     if (it != arrays.end()) s.data_[c.name] = it->second;
   }
-  // A series written before normal_loading_work existed: that diagnostic reads as zero.
-  if (!s.data_.count("normal_loading_work") && s.data_.count("step"))
-    s.data_["normal_loading_work"].assign(s.data_["step"].size(), 0.0);
+  // A series written before these diagnostics existed: they read as zero.
+  for (const char* name : {"normal_loading_work", "tangential_limit_work"}) {
+    if (!s.data_.count(name) && s.data_.count("step"))
+      s.data_[name].assign(s.data_["step"].size(), 0.0);
+  }
   // Nor the layer structure (a checkpoint of an older version): unknown for those samples,
   // and the statistics average the samples that have it.
   for (const char* name : {"solid_fraction", "coordination_backbone", "rattler_fraction"}) {
@@ -255,21 +262,29 @@ nlohmann::json ShearSeries::statistics(const Scene& scene, double h0, double amp
   const double dr = increment("dissipated_rolling"), dtw = increment("dissipated_twisting");
   const double damped = increment("damped_normal") + increment("damped_tangential");
   // Each mode's share of the total; all zero when nothing was dissipated.
-  auto split = [&](double normal) {
-    const double total = normal + dt_ + dr + dtw;
+  auto split = [&](double normal, double tangential, double rolling, double twisting) {
+    const double total = normal + tangential + rolling + twisting;
     auto share = [&](double x) { return total > 0 ? x / total : 0.0; };
     return nlohmann::json{{"normal", share(normal)},
-                          {"tangential", share(dt_)},
-                          {"rolling", share(dr)},
-                          {"twisting", share(dtw)}};
+                          {"tangential", share(tangential)},
+                          {"rolling", share(rolling)},
+                          {"twisting", share(twisting)}};
   };
-  out["energy_fraction"] = split(dn);
+  out["energy_fraction"] = split(dn, dt_, dr, dtw);
   const double total = dn + dt_ + dr + dtw;
   out["damping_fraction"] = total > 0 ? damped / total : 0.0;
   // The same split with the paper's eq. 20 accounting of the normal mode: every loading
   // increment of the normal spring counted as dissipated (plus the normal damper).
-  out["energy_fraction_eq20"] =
-      split(increment("normal_loading_work") + increment("damped_normal"));
+  const double paper_normal = increment("normal_loading_work") + increment("damped_normal");
+  out["energy_fraction_eq20"] = split(paper_normal, dt_, dr, dtw);
+  // And with all three of the paper's equations read literally: eq. 21 for the tangential
+  // mode (plus its damper), and eq. 22, moment times rotation, for rolling and twisting,
+  // which is the whole work on those springs (dissipated + stored increase).
+  const double roll_work = dr + increment("stored_rolling");
+  const double twist_work = dtw + increment("stored_twisting");
+  out["energy_fraction_eq20_22"] =
+      split(paper_normal, increment("tangential_limit_work") + increment("damped_tangential"),
+            roll_work, twist_work);
 
   // Peak slip friction over the whole run.
   const auto& mu = data_.at("mu_s_eff");

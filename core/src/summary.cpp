@@ -33,9 +33,11 @@ nlohmann::json energy_json(const EnergyLedger& l) {
           {"kinetic_rotational", l.kinetic_rotational},
           {"stored_initial", l.stored_initial.total()},
           {"stored", modes_json(l.stored)},
+          {"contact_work", modes_json(l.contact_work)},
           {"dissipated", modes_json(l.dissipated())},
           {"damped", {{"normal", l.damped_normal}, {"tangential", l.damped_tangential}}},
           {"normal_loading_work", l.normal_loading_work},
+          {"tangential_limit_work", l.tangential_limit_work},
           {"residual", l.residual()},
           {"balance_error", l.balance_error()}};
 }

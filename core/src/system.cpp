@@ -340,13 +340,14 @@ void System::measure_kinetic() {
 
 void System::update_ledger(bool initial) {
   ModeEnergies work, stored;
-  double damped_n = 0, damped_t = 0, loading_n = 0;
+  double damped_n = 0, damped_t = 0, loading_n = 0, limit_t = 0;
   for (const auto& s : chunks_) {
     work += s.work;
     stored += s.stored;
     damped_n += s.damped_normal;
     damped_t += s.damped_tangential;
     loading_n += s.normal_loading_work;
+    limit_t += s.tangential_limit_work;
   }
   // Kinetic energy, reduced over fixed particle chunks (summed where it was measured).
   ledger_.kinetic_translational = 0;
@@ -364,6 +365,7 @@ void System::update_ledger(bool initial) {
     ledger_.damped_normal += damped_n;
     ledger_.damped_tangential += damped_t;
     ledger_.normal_loading_work += loading_n;
+    ledger_.tangential_limit_work += limit_t;
   }
   ledger_.track_extremes();
 }

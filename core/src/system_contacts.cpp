@@ -69,6 +69,7 @@ struct LaneEnergies {
   ModesOf<Lanes> work{Lanes(0.0), Lanes(0.0), Lanes(0.0), Lanes(0.0)};
   ModesOf<Lanes> stored{Lanes(0.0), Lanes(0.0), Lanes(0.0), Lanes(0.0)};
   Lanes damped_normal = 0.0, damped_tangential = 0.0, normal_loading_work = 0.0;
+  Lanes tangential_limit_work = 0.0;
 
   [[gnu::always_inline]] void add(const ResultOf<Lanes>& r, const LaneMask& used) {
     const Lanes zero(0.0);
@@ -83,6 +84,7 @@ struct LaneEnergies {
     damped_normal += select(used, r.damped_normal, zero);
     damped_tangential += select(used, r.damped_tangential, zero);
     normal_loading_work += select(used, r.normal_loading_work, zero);
+    tangential_limit_work += select(used, r.tangential_limit_work, zero);
   }
   template <class Sums>
   void reduce_into(Sums& sums) const {
@@ -94,6 +96,7 @@ struct LaneEnergies {
       sums.damped_normal += damped_normal[l];
       sums.damped_tangential += damped_tangential[l];
       sums.normal_loading_work += normal_loading_work[l];
+      sums.tangential_limit_work += tangential_limit_work[l];
     }
   }
 };

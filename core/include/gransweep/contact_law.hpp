@@ -87,6 +87,7 @@ struct ResultOf {
   ModesOf<T> work, stored;             // work on the springs this step; spring energy after it
   T damped_normal, damped_tangential;  // energy taken by the viscous dampers this step
   T normal_loading_work;               // normal spring work if delta grew (paper eq. 20)
+  T tangential_limit_work;             // the paper's eq. 21, read literally (below)
 };
 
 template <class Fx, class T>
@@ -159,10 +160,24 @@ template <class Fx, class T>
   const V3<T> slip_increment =
       vt * dt + cross(turn, vt) +
       half_dt2 * (arm_turn - dot(arm_turn, n) * n + vn * (half * cross(w_sum, n) + n_dot));
-  s.sliding = update_spring_with_limit(s.ft, slip_increment, T(p.ks), T(p.mu_p) * fn);
+  const T limit = T(p.mu_p) * fn;
+  s.sliding = update_spring_with_limit(s.ft, slip_increment, T(p.ks), limit);
   if constexpr (Fx::ledger) {
     out.work.tangential = -half * dot(ft_old + s.ft, slip_increment);
     out.stored.tangential = squared_norm(s.ft) * T(law.half_inv_ks);
+    // The paper's eq. 21, kept beside the ledger (not in it). With the elastic limit
+    // delta_s^e = f_limit / k_s of this step: a step that starts at or beyond it books
+    // f_limit (delta_s^2 - delta_s^1), the increment measured along the spring's stretch
+    // -ft_old / |ft_old| (line 1); a step that starts below it and ends at the limit
+    // books the trapezoid from delta_s^1 to delta_s^e, (f_limit^2 - |ft_old|^2) / (2 k_s),
+    // and nothing for the slip beyond (line 2, read on the steps that cross the limit).
+    const T ft_old2 = squared_norm(ft_old);
+    const M from_limit = ft_old2 >= limit * limit;
+    const T stretch =
+        -dot(ft_old, slip_increment) / lane_sqrt(select(ft_old2 > zero, ft_old2, T(1.0)));
+    const T crossing = (limit * limit - ft_old2) * T(law.half_inv_ks);
+    out.tangential_limit_work =
+        select(from_limit, limit * stretch, select(s.sliding, crossing, zero));
   }
 
   // Viscous damping, only on the unload/reload branch (normal) and while sticking
@@ -246,6 +261,7 @@ template <class Fx, class T>
     out.stored.normal = select(in_contact, out.stored.normal, zero);
     out.stored.tangential = select(in_contact, out.stored.tangential, zero);
     out.normal_loading_work = select(in_contact, out.normal_loading_work, zero);
+    out.tangential_limit_work = select(in_contact, out.tangential_limit_work, zero);
     if constexpr (Fx::rolling) {
       out.work.rolling = select(in_contact, out.work.rolling, zero);
       out.stored.rolling = select(in_contact, out.stored.rolling, zero);
@@ -326,6 +342,7 @@ inline void evaluate_contact(const ContactLaw& law, const PairInput& in, double 
   out.damped_normal = r.damped_normal;
   out.damped_tangential = r.damped_tangential;
   out.normal_loading_work = r.normal_loading_work;
+  out.tangential_limit_work = r.tangential_limit_work;
 }
 
 template <class Fx>

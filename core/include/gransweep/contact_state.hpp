@@ -52,7 +52,8 @@ struct ContactResult {
   ModeEnergies stored;           // spring energy after this step
   double damped_normal = 0;      // energy taken by the viscous dampers this step
   double damped_tangential = 0;
-  double normal_loading_work = 0;  // normal spring work if delta grew this step (paper eq. 20)
+  double normal_loading_work = 0;    // normal spring work if delta grew this step (paper eq. 20)
+  double tangential_limit_work = 0;  // the paper's eq. 21 read literally (contact_law.hpp)
 };
 
 }  // namespace gransweep

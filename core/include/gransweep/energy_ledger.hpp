@@ -32,6 +32,10 @@ struct EnergyLedger {
   // normal dissipation, although 1/E_r of virgin loading work (and all reload work) is
   // stored and given back on unloading.
   double normal_loading_work = 0;
+  // Diagnostic, not part of the balance: the paper's eq. 21 read literally (contact_law.hpp),
+  // f_limit times the displacement increment of steps that start at the Coulomb limit, plus
+  // the elastic area up to the limit on the steps that reach it.
+  double tangential_limit_work = 0;
   double max_abs_residual = 0;  // over the run
   double max_scale = 0;         // largest energy scale seen over the run
 

@@ -202,7 +202,7 @@ class System {
   struct ChunkSums {
     ModeEnergies work, stored;
     double damped_normal = 0, damped_tangential = 0;
-    double normal_loading_work = 0;
+    double normal_loading_work = 0, tangential_limit_work = 0;
     std::int64_t worst_contact = -1;  // first contact beyond the overlap bound
     double worst_ratio = 0;
     Eigen::Matrix3d virial = Eigen::Matrix3d::Zero();  // only with virial tracking
