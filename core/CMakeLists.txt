@@ -24,6 +24,8 @@ add_library(gransweep_core
   src/mser.cpp
   src/sha256.cpp
   src/run_outputs.cpp
+  src/run_plan.cpp
+  src/input_file.cpp
 )
 target_include_directories(gransweep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${VALIJSON_INCLUDE_DIR})

@@ -1,6 +1,7 @@
 // dem-run as a user runs it: exit codes, error lines naming JSON pointers, and a
 // summary.json that holds to schemas/summary.schema.json.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "gransweep/h5_io.hpp"
 #include "gransweep/json_schema.hpp"
 #include "scratch_dir.hpp"
 
@@ -110,7 +112,8 @@ TEST(DemRunCli, RunLongerThanTheStepCapIsRefused) {
   const Outcome o =
       dem_run(write_scene(dir, scene).string() + " --out " + (dir / "run").string(), dir);
   EXPECT_EQ(o.exit_code, 2);
-  EXPECT_NE(o.err.find("error: /time/duration: 1000 s takes "), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("error: /time/duration: time.duration 1000 s takes "), std::string::npos)
+      << o.err;
   EXPECT_NE(o.err.find("above the limit of 1e+10 steps per run"), std::string::npos) << o.err;
   EXPECT_FALSE(fs::exists(dir / "run" / "summary.json"));
 }
@@ -192,8 +195,35 @@ TEST(DemRunCli, MissingSpecimenFileExitsTwoNamingThePointer) {
   const Outcome o = dem_run(
       write_scene(dir, scene).string() + " --out " + (dir / "run").string() + " --quiet", dir);
   EXPECT_EQ(o.exit_code, 2) << o.err;
-  EXPECT_NE(o.err.find("/specimen/file: no such specimen file:"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("/specimen/file: cannot read "), std::string::npos) << o.err;
   EXPECT_NE(o.err.find("nope.h5"), std::string::npos) << o.err;
+}
+
+// A specimen file that cannot be read as a specimen is invalid input (exit 2, not
+// retried) naming the pointer, whatever is wrong with it, and nothing blocks on a FIFO.
+TEST(DemRunCli, UnreadableSpecimenFilesExitTwoNamingThePointer) {
+  const ScratchDir scratch("cli");
+  const fs::path& dir = scratch.path();
+  { std::ofstream(dir / "text.h5") << "not HDF5\n"; }
+  ASSERT_EQ(::mkfifo((dir / "fifo.h5").c_str(), 0600), 0);
+  // A valid HDF5 file that is not a specimen, and the same file cut in half.
+  gransweep::write_series((dir / "series.h5").string(), {{"step", "1", "step", {1.0, 2.0}}},
+                          nlohmann::json::object());
+  fs::copy_file(dir / "series.h5", dir / "truncated.h5");
+  fs::resize_file(dir / "truncated.h5", fs::file_size(dir / "series.h5") / 2);
+  for (const char* name : {"text.h5", "fifo.h5", "series.h5", "truncated.h5"}) {
+    SCOPED_TRACE(name);
+    const nlohmann::json scene = {{"kind", "simple_shear"},
+                                  {"specimen", {{"scale", 0.03}, {"file", name}}}};
+    const Outcome o = dem_run(write_scene(dir, scene).string() + " --out " +
+                                  (dir / (std::string("run-") + name)).string() + " --quiet",
+                              dir);
+    EXPECT_EQ(o.exit_code, 2) << o.err;
+    EXPECT_NE(o.err.find("error: /specimen/file: cannot read \"" + (dir / name).string() +
+                         "\" as a specimen: "),
+              std::string::npos)
+        << o.err;
+  }
 }
 
 // A preparation that cannot settle within max_steps is final (exit 3, which dem-sweep does

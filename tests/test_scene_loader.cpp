@@ -256,7 +256,7 @@ TEST(SceneLoader, MissingFileNamed) {
     return std::vector<std::string>{};
   }();
   ASSERT_EQ(lines.size(), 1u);
-  EXPECT_EQ(lines[0], "/: cannot open scene file \"" + path + "\": No such file or directory");
+  EXPECT_EQ(lines[0], "/: cannot read scene file \"" + path + "\": No such file or directory");
 }
 
 // ---- simple_shear scenes ------------------------------------------------------------

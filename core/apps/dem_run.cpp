@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
     std::cerr << "dem-run: " << gransweep::describe_time_step(ts) << "\n";
     if (scene.kind == "free") {
       nlohmann::json summary = gransweep::run_free_scene(scene, make_progress(quiet, scene.kind));
-      gransweep::write_file_atomically(out_dir + "/summary.json", summary.dump(2) + "\n");
+      gransweep::write_summary(out_dir + "/summary.json", summary);
       return kExitOk;
     }
     if (!resume) {  // the scene as run, for --resume, with its specimen path resolved

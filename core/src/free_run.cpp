@@ -20,39 +20,6 @@ Particles make_particles(const Scene& scene) {
   return p;
 }
 
-TimeStep resolve_time_step(const Scene& scene, const Particles& particles) {
-  const StableStep stable = estimate_stable_step(scene.contact, particles);
-  std::ostringstream why;
-  why.precision(4);
-  if (scene.time.dt) {
-    const double dt = *scene.time.dt;
-    if (dt > stable.dt) {
-      why << "/time/dt: " << dt << " s is above the largest stable step " << stable.dt
-          << " s, set by the " << stable.limiting_mode << " spring; use time.dt <= " << stable.dt
-          << " or time.dt_safety <= 1";
-      throw InvalidInput({why.str()});
-    }
-    return {dt, stable};
-  }
-  if (scene.time.dt_safety > 1.0) {
-    why << "/time/dt_safety: " << scene.time.dt_safety
-        << " would put dt above the largest stable step " << stable.dt << " s (set by the "
-        << stable.limiting_mode << " spring); allowed range (0, 1]";
-    throw InvalidInput({why.str()});
-  }
-  return {scene.time.dt_safety * stable.dt, stable};
-}
-
-std::string describe_time_step(const TimeStep& ts) {
-  std::ostringstream line;
-  line.precision(4);
-  line << "dt " << ts.dt << " s = " << ts.dt / ts.stable.dt << " x stable " << ts.stable.dt
-       << " s (set by the " << ts.stable.limiting_mode << " spring";
-  for (const auto& m : ts.stable.modes) line << "; " << m.mode << " " << m.seconds << " s";
-  line << ")";
-  return line.str();
-}
-
 System make_system(const Scene& scene, double dt) {
   Particles particles = make_particles(scene);
   const double r_min = *std::min_element(particles.r.begin(), particles.r.end());

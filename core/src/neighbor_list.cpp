@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "gransweep/parallel.hpp"
+#include "gransweep/run_limits.hpp"
 
 namespace gransweep {
 namespace {
@@ -77,6 +80,15 @@ int neighbour_cells(const CellGrid& g, const Box& box, int k, int c, std::array<
 
 }  // namespace
 
+NeighbourOverflow::NeighbourOverflow(std::int64_t particle, std::size_t partners,
+                                     std::size_t particles)
+    : std::runtime_error(
+          "particle " + std::to_string(particle) + " has at least " + std::to_string(partners) +
+          " neighbours within the cutoff, and the pair list would exceed " +
+          std::to_string(kMaxContactsPerParticle) + " pairs per particle over the " +
+          std::to_string(particles) + " particles: coincident or deeply overlapping particles"),
+      particle_(particle) {}
+
 bool NeighborList::needs_rebuild(const Box& box, const Particles& particles) const {
   if (x_at_build_.size() != particles.size()) return true;
   const double limit2 = 0.25 * skin_ * skin_;
@@ -123,10 +135,19 @@ std::size_t NeighborList::rebuild(const Box& box, const Particles& particles,
 
   // Neighbours j > i of each particle, sorted, found independently per particle. The
   // lists are kept from build to build, so after the first few no allocation is left.
+  // Bounded: past kMaxContactsPerParticle pairs per particle in all, the build stops
+  // (coincident particles would otherwise list every pair).
   auto& partners = partners_scratch_;
   partners.resize(n);
+  const std::size_t budget = static_cast<std::size_t>(kMaxContactsPerParticle) * (n + 1);
+  std::atomic<std::size_t> listed{0};
+  std::atomic<bool> overflow{false};
 #pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+    if (overflow.load(std::memory_order_relaxed)) {
+      partners[i].clear();
+      continue;
+    }
     const Vec3& xi = particles.x[i];
     const bool i_free = group == nullptr || (*group)[i] == 0;
     std::array<std::array<int, 3>, 3> near;
@@ -146,8 +167,20 @@ std::size_t NeighborList::rebuild(const Box& box, const Particles& particles,
             if (box.min_image(xi - particles.x[j]).squaredNorm() < cutoff * cutoff)
               mine.push_back(j);
           }
+          if (mine.size() > budget) break;
         }
     std::sort(mine.begin(), mine.end());
+    if (listed.fetch_add(mine.size(), std::memory_order_relaxed) + mine.size() > budget)
+      overflow.store(true, std::memory_order_relaxed);
+  }
+  if (overflow.load()) {
+    // A particle listed with more partners than the average allows (one exists, since
+    // the total passed n times that).
+    for (std::size_t i = 0; i < n; ++i) {
+      if (partners[i].size() > static_cast<std::size_t>(kMaxContactsPerParticle))
+        throw NeighbourOverflow(static_cast<std::int64_t>(i), partners[i].size(), n);
+    }
+    throw NeighbourOverflow(0, partners[0].size(), n);
   }
 
   // The new list in (i, j) order, row by row in parallel: each row merges its sorted

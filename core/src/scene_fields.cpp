@@ -308,6 +308,17 @@ std::vector<SceneField> build_table() {
 
 }  // namespace
 
+std::string pointer_for(const std::string& kind, const std::string& key) {
+  const SceneKinds bit = kind_bit(kind);
+  const std::string tail = "/" + key;
+  for (const SceneField& f : scene_fields()) {
+    if ((f.kinds & bit) && f.pointer.size() >= tail.size() &&
+        f.pointer.compare(f.pointer.size() - tail.size(), tail.size(), tail) == 0)
+      return f.pointer;
+  }
+  return tail;  // not a field of the table: the key alone
+}
+
 SceneKinds kind_bit(const std::string& kind) {
   return kind == "simple_shear" ? kShearScene : kFreeScene;
 }

@@ -1,11 +1,13 @@
-// Scene loading in four stages, each reporting every problem it finds at once:
+// Scene loading in five stages, each reporting every problem it finds at once:
 //   1. JSON syntax,
 //   2. the JSON Schema (schemas/scene.schema.json, embedded at build time), which also
 //      refuses the keys of the other kind,
 //   3. the values, read through the scene field table (scene_fields.hpp), with its
 //      defaults and the specimen file resolved against the scene's directory,
 //   4. checks a schema cannot express (they need several values together),
-// and finally free-scene positions are wrapped into [0, L) on periodic axes.
+// then free-scene positions are wrapped into [0, L) on periodic axes, and
+//   5. the run plan (run_plan.hpp): the time step, the step count and, for a free scene,
+//      the energies its particles can reach and the initial overlaps.
 // A simple_shear specimen is not scaled here: the kernel applies specimen.scale.
 #include <algorithm>
 #include <cerrno>
@@ -19,8 +21,10 @@
 
 #include "gransweep/embedded_schemas.hpp"
 #include "gransweep/errors.hpp"
+#include "gransweep/input_file.hpp"
 #include "gransweep/json_schema.hpp"
 #include "gransweep/run_limits.hpp"
+#include "gransweep/run_plan.hpp"
 #include "gransweep/scene.hpp"
 #include "gransweep/scene_fields.hpp"
 
@@ -265,23 +269,22 @@ Scene load_scene_text(const std::string& json_text, const std::string& source_di
   auto errors = scene.kind == "simple_shear" ? check_shear(scene) : check_free(scene);
   if (!errors.empty()) fail(std::move(errors));
   for (ParticleInit& p : scene.particles) wrap_into_box(scene.box, p.x);
+  if (auto plan = check_run_plan(scene); !plan.empty()) fail(std::move(plan));
   return scene;
 }
 
 Scene load_scene_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    fail({"/: cannot read scene file \"" + path + "\": it is a directory"});
+  std::string text;
+  try {
+    text = read_regular_file(path, kMaxSceneFileBytes);
+  } catch (const InputFileError& e) {
+    fail({"/: cannot read scene file \"" + path + "\": " + e.what()});
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail({"/: cannot open scene file \"" + path + "\": " + std::strerror(errno)});
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) fail({"/: cannot read scene file \"" + path + "\""});
   // Absolute, so that a relative specimen file still resolves after a chdir.
+  std::error_code ec;
   std::filesystem::path dir = std::filesystem::absolute(path, ec).parent_path();
   if (ec) dir = std::filesystem::path(path).parent_path();
-  return load_scene_text(text.str(), dir.lexically_normal().string());
+  return load_scene_text(text, dir.lexically_normal().string());
 }
 
 }  // namespace gransweep

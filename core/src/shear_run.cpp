@@ -12,6 +12,7 @@
 #include "gransweep/errors.hpp"
 #include "gransweep/free_run.hpp"
 #include "gransweep/h5_io.hpp"
+#include "gransweep/input_file.hpp"
 #include "gransweep/layer_structure.hpp"
 #include "gransweep/run_limits.hpp"
 #include "gransweep/run_outputs.hpp"
@@ -91,14 +92,16 @@ double held_energy(const EnergyLedger& l) {
   return l.stored.total() + l.kinetic();
 }
 
-// Smallest-particle probe for the stable step, before the specimen exists.
-Particles smallest_particle(const Scene& scene, const ContactParams&) {
-  double r = 1e9;
-  for (const auto& f : scene.specimen.fractions) r = std::min(r, f.radius_um * 1e-6);
-  Particles p;
-  p.add(Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), r, scene.density,
-        scene.numerics.rotational_inertia_scale);
-  return p;
+// A specimen file the scene names: anything that keeps it from being read as a specimen
+// (not a regular file, not HDF5, truncated, not a specimen) is bad input naming
+// /specimen/file (exit 2, not retried), not a transient failure.
+Specimen read_specimen_input(const std::string& path) {
+  try {
+    require_regular_file(path, kMaxSpecimenFileBytes);
+    return read_specimen(path);
+  } catch (const std::exception& e) {
+    throw InvalidInput({"/specimen/file: cannot read \"" + path + "\" as a specimen: " + e.what()});
+  }
 }
 
 // The preparation's step depends on the preparation's own contact law only, so that
@@ -121,14 +124,9 @@ class ShearDriver {
     const Loading& L = scene.loading;
     amplitude_ = L.strain_amplitude * d_.h0;
     total_travel_ = (L.mode == "cyclic" ? 4.0 * amplitude_ * L.cycles : L.max_strain * d_.h0);
-    total_steps_ = std::ceil(total_travel_ / (L.shear_velocity * dt) - 1e-9);
-    if (total_steps_ > kMaxRunSteps) {
-      std::string error = "/loading/shear_velocity: ";
-      error += format_number(L.shear_velocity) + " m/s takes " + format_number(total_steps_) +
-               " steps of dt " + format_number(dt) + " s for the strain travelled; the limit is " +
-               format_number(kMaxRunSteps) + " steps per run";
-      throw InvalidInput({error});
-    }
+    total_steps_ = shear_steps(scene, d_.h0, dt);
+    if (auto errors = check_shear_steps(scene, d_.h0, d_.h0, dt); !errors.empty())
+      throw InvalidInput(std::move(errors));
     double dsum = 0;
     std::size_t nfree = 0;
     for (std::size_t p = 0; p < sys_.particles().size(); ++p) {
@@ -302,13 +300,13 @@ void write_checkpoint_file(const std::string& dir, const System& sys, const Shea
 }  // namespace
 
 TimeStep shear_time_step(const Scene& scene) {
-  return resolve_time_step(scene, smallest_particle(scene, scene.contact));
+  return resolve_time_step(scene, time_step_probe(scene));
 }
 
 nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool resume,
                                const RunProgress& progress) {
   fs::create_directories(dir);
-  const Particles probe = smallest_particle(scene, scene.contact);
+  const Particles probe = time_step_probe(scene);
   const TimeStep ts = resolve_time_step(scene, probe);
   const double dt = ts.dt;
   const double r_min = probe.r[0];
@@ -328,13 +326,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
   } else {
     SystemState state;
     if (!scene.specimen.file.empty()) {
-      // A missing specimen is bad input (exit 2, not retried), not a transient failure.
-      if (!fs::is_regular_file(scene.specimen.file)) {
-        std::string error = "/specimen/file: no such specimen file: ";
-        error += scene.specimen.file;
-        throw InvalidInput({error});
-      }
-      Specimen sp = read_specimen(scene.specimen.file);
+      Specimen sp = read_specimen_input(scene.specimen.file);
       state = std::move(sp.state);
       specimen_info = sp.meta;
       write_specimen(dir + "/specimen.h5", state, specimen_info);
@@ -421,7 +413,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
   summary["provenance"] = provenance_json();
   if (scene.output.final_state) summary["final_particles"] = particle_state_json(sys->particles());
   summary["outputs"] = output_manifest(dir);
-  write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
+  write_summary(dir + "/summary.json", summary);
   fs::remove(checkpoint_path);
   return summary;
 }
@@ -429,7 +421,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
 nlohmann::json prepare_specimen_only(const Scene& scene, const std::string& dir,
                                      const RunProgress& progress) {
   fs::create_directories(dir);
-  const Particles probe = smallest_particle(scene, scene.contact);
+  const Particles probe = time_step_probe(scene);
   resolve_time_step(scene, probe);  // refuses a shear dt above the stable step, as a run would
   const double dt = preparation_dt(scene, probe);
   const auto start = Clock::now();
@@ -446,7 +438,7 @@ nlohmann::json prepare_specimen_only(const Scene& scene, const std::string& dir,
                             {"threads", omp_get_max_threads()},
                             {"provenance", provenance_json()},
                             {"outputs", output_manifest(dir)}};
-  write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
+  write_summary(dir + "/summary.json", summary);
   return summary;
 }
 

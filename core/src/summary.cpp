@@ -4,9 +4,12 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+
+#include "gransweep/errors.hpp"
 
 namespace gransweep {
 namespace {
@@ -63,6 +66,35 @@ nlohmann::json provenance_json() {
   char host[256] = "unknown";
   gethostname(host, sizeof host - 1);
   return {{"code_version", GRANSWEEP_VERSION}, {"compiler", GRANSWEEP_COMPILER}, {"host", host}};
+}
+
+namespace {
+
+// The pointer of the first number in j that is not finite, or empty.
+std::string first_non_finite(const nlohmann::json& j, const std::string& at) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>())) return at.empty() ? "/" : at;
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (auto p = first_non_finite(it.value(), at + "/" + it.key()); !p.empty()) return p;
+    }
+  } else if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      if (auto p = first_non_finite(j[i], at + "/" + std::to_string(i)); !p.empty()) return p;
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+void write_summary(const std::string& path, const nlohmann::json& summary) {
+  if (const std::string at = first_non_finite(summary, ""); !at.empty()) {
+    throw NumericalFailure(
+        "the run ended with a non-finite " + at.substr(1) + " (" +
+        format_number(summary.at(nlohmann::json::json_pointer(at)).get<double>()) +
+        "); no summary.json was written");
+  }
+  write_file_atomically(path, summary.dump(2) + "\n");
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {

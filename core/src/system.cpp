@@ -50,7 +50,7 @@ System::System(const Box& box, Particles particles, std::vector<std::uint8_t> gr
   for (auto& x : particles_.x) box_.wrap(x);
   select_kernel();
   index_groups();
-  neighbors_.rebuild(box_, particles_, &group_);
+  rebuild_neighbours();
   // Loads at t = 0: springs do not advance (zero increment), and the energy of contacts
   // that already overlap is the initial stored energy, not work.
   restart_phase();
@@ -87,6 +87,14 @@ void System::set_virial_tracking(bool on) {
   select_kernel();
 }
 
+std::size_t System::rebuild_neighbours() {
+  try {
+    return neighbors_.rebuild(box_, particles_, &group_);
+  } catch (const NeighbourOverflow& e) {
+    throw NumericalFailure("step " + std::to_string(step_) + ": " + e.what());
+  }
+}
+
 void System::index_groups() {
   for (auto& m : members_) m.clear();
   for (std::uint32_t p = 0; p < group_.size(); ++p) members_[group_[p]].push_back(p);
@@ -98,6 +106,7 @@ void System::restart_phase() {
   ledger_ = EnergyLedger{};
   measure_kinetic();
   update_ledger(true);
+  check_ledger_finite();
 }
 
 void System::open_axis_with_platens(int axis, std::vector<std::uint8_t> group) {
@@ -106,7 +115,7 @@ void System::open_axis_with_platens(int axis, std::vector<std::uint8_t> group) {
   box_.periodic[axis] = false;
   // Pairs between platen particles, and contacts across the face just cut, leave the
   // list; every other contact keeps its history.
-  neighbors_.rebuild(box_, particles_, &group_);
+  rebuild_neighbours();
   restart_phase();
 }
 
@@ -153,7 +162,7 @@ void System::step() {
   ++step_;
   clock.mark(times.integrate);
   if (moved_far) {
-    if (neighbors_.rebuild(box_, particles_, &group_) != 0) {
+    if (rebuild_neighbours() != 0) {
       std::ostringstream msg;
       msg << "step " << step_ << ": a loaded contact left the neighbour list (skin "
           << neighbors_.skin() << " m too small for this motion)";
@@ -177,6 +186,7 @@ void System::step() {
   }
   clock.mark(times.integrate);
   update_ledger(false);
+  check_ledger_finite();
   clock.mark(times.ledger);
   if (timing_) times.thread_idle += shares_.idle_seconds() - idle_before;
 }
@@ -387,6 +397,25 @@ void System::report_non_finite() const {
     throw NumericalFailure(msg.str());
   }
   throw NumericalFailure("step " + std::to_string(step_) + ": a non-finite value (unlocated)");
+}
+
+void System::check_ledger_finite() const {
+  if (ledger_.finite()) return;
+  const auto& P = particles_;
+  std::size_t fastest = 0;
+  double largest = -1;  // sqrt(2 x kinetic energy), finite where the energy is not
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    const double root = std::hypot(std::sqrt(P.m[p]) * P.v[p].stableNorm(),
+                                   std::sqrt(P.inertia[p]) * P.w[p].stableNorm());
+    if (!(root <= largest)) fastest = p, largest = root;
+  }
+  std::ostringstream msg;
+  msg << "step " << step_ << ": the energy ledger overflowed (kinetic " << ledger_.kinetic()
+      << " J, boundary work " << ledger_.work_in << " J, gravity work " << ledger_.work_gravity
+      << " J); particle " << fastest << " moves at " << P.v[fastest].stableNorm()
+      << " m/s and spins at " << P.w[fastest].stableNorm()
+      << " rad/s, beyond what double precision can square";
+  throw NumericalFailure(msg.str());
 }
 
 std::vector<std::pair<int, int>> System::touching_pairs() const {

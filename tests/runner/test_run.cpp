@@ -518,8 +518,9 @@ TEST(DemSweepRun, SecondRunnerRefuses) {
 TEST(DemSweepRun, InvalidJobFailsAndRetryRequeues) {
   ScratchDir dir;
   const fs::path db = dir / "c.db";
-  json bad = free_base();
-  bad["time"] = {{"duration", 0.0002}, {"dt", 1e-6}};
+  // Invalid in a way only the run can find: the specimen file is not a specimen.
+  write_file(dir / "junk.h5", "not HDF5\n");
+  const json bad = {{"kind", "simple_shear"}, {"specimen", {{"file", (dir / "junk.h5").string()}}}};
   submit(write_spec(dir, "bad", bad, {{"/contact/mu_p", {0.3}}}), db, dir);
   submit(write_spec(dir, "good", free_base(), {{"/contact/mu_p", {0.3}}}), db, dir);
   auto r = dem_sweep("run --db " + quoted(db.string()) + " --workers 2", dir.path());
@@ -531,12 +532,14 @@ TEST(DemSweepRun, InvalidJobFailsAndRetryRequeues) {
   EXPECT_EQ(d.scalar("SELECT exit_code FROM jobs WHERE hash = " + job), 2);
   EXPECT_EQ(d.scalar("SELECT attempts FROM jobs WHERE hash = " + job), 1);
   const std::string error = d.text("SELECT error FROM jobs WHERE hash = " + job);
-  EXPECT_EQ(error.rfind("error: /time/dt: 1e-06 s is above the largest stable step", 0), 0u)
+  EXPECT_NE(error.find("error: /specimen/file: cannot read \"" + (dir / "junk.h5").string() +
+                       "\" as a specimen: "),
+            std::string::npos)
       << error;
   EXPECT_EQ(d.text("SELECT state FROM jobs WHERE hash <> " + job), "done");
   // status lists it.
   r = dem_sweep("status --db " + quoted(db.string()), dir.path());
-  EXPECT_NE(r.out.find("exit 2: error: /time/dt"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("exit 2: error: /specimen/file"), std::string::npos) << r.out;
 
   r = dem_sweep("retry --db " + quoted(db.string()) + " --campaign 2", dir.path());
   EXPECT_EQ(r.exit_code, 0);

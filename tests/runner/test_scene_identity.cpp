@@ -70,12 +70,13 @@ std::vector<Leaf> schema_leaves() {
   return leaves;
 }
 
-// Values that differ from `now` and might be valid for `schema`; the loader decides.
+// Values that differ from `now` and might be valid for `schema`; the loader decides
+// (1e-9: a time step below the stable one).
 std::vector<Json> numbers_near(const Json& now, const Json& schema) {
   const bool integer = schema.value("type", "") == "integer";
   std::vector<double> xs;
   const double v = now.is_number() ? now.get<double>() : 0.0;
-  for (double x : {v * 1.1, v * 0.9, v + 1, v - 1, v * 2, v / 2, 0.5, 0.05, 1.0, 2.0, 3.0})
+  for (double x : {v * 1.1, v * 0.9, v + 1, v - 1, v * 2, v / 2, 0.5, 0.05, 1.0, 2.0, 3.0, 1e-9})
     xs.push_back(x);
   if (schema.contains("minimum")) xs.push_back(schema["minimum"].get<double>());
   if (schema.contains("maximum")) xs.push_back(schema["maximum"].get<double>());

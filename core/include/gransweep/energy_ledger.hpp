@@ -40,6 +40,12 @@ struct EnergyLedger {
   double max_scale = 0;         // largest energy scale seen over the run
 
   double kinetic() const { return kinetic_translational + kinetic_rotational; }
+  bool finite() const {
+    const double sum = work_in + work_gravity + kinetic_initial + kinetic() + stored.total() +
+                       stored_initial.total() + contact_work.total() + damped() +
+                       normal_loading_work + tangential_limit_work;
+    return std::isfinite(sum);  // a sum of finite terms can still overflow: also a failure
+  }
   ModeEnergies dissipated() const { return contact_work - (stored - stored_initial); }
   double damped() const { return damped_normal + damped_tangential; }
 

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "gransweep/box.hpp"
@@ -14,6 +15,18 @@
 #include "gransweep/particles.hpp"
 
 namespace gransweep {
+
+// A pair list that would hold more than kMaxContactsPerParticle pairs per particle on
+// average (run_limits.hpp): coincident or deeply overlapping particles, never a packing.
+// Thrown while the list is built, before it grows with the square of the particles.
+class NeighbourOverflow : public std::runtime_error {
+ public:
+  NeighbourOverflow(std::int64_t particle, std::size_t partners, std::size_t particles);
+  std::int64_t particle() const { return particle_; }  // the first with too many partners
+
+ private:
+  std::int64_t particle_;
+};
 
 struct Contact {
   std::int32_t i, j;  // particle indices, i < j; i is "A", j is "B"

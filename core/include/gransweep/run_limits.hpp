@@ -9,6 +9,9 @@ namespace gransweep {
 
 // Time steps of one run (the paper's cyclic run takes 7e6; 1e10 is days at full speed).
 constexpr double kMaxRunSteps = 1e10;
+// Steps of a shear run's steady window (one cycle, cyclic) at least, so that its
+// statistics have samples to average.
+constexpr double kMinWindowSteps = 2;
 // Samples of a shear run's series (series.h5 holds ~60 columns of doubles per sample).
 constexpr double kMaxSeriesSamples = 1e6;
 // Bytes of all snapshot files of one run, estimated as snapshots x particles x
@@ -21,6 +24,11 @@ constexpr long long kMaxShearParticles = 2000000;
 // Contact records per particle in a specimen or checkpoint file (a dense packing has
 // about 6 contacts, and a record exists only while two spheres touch or keep history).
 constexpr long long kMaxContactsPerParticle = 64;
+// Bytes of a scene file (a free scene of 2e6 particles is about 300 MB of JSON) and of a
+// specimen file (2e6 particles with 64 contact records each is about 17 GB; a real
+// packing holds 6-10).
+constexpr std::uint64_t kMaxSceneFileBytes = 512ull << 20;
+constexpr std::uint64_t kMaxSpecimenFileBytes = 4ull << 30;
 // Particles whose final state summary.json may list (about 250 bytes of JSON each).
 constexpr long long kMaxFinalStateParticles = 100000;
 

@@ -37,6 +37,10 @@ struct SceneField {
 
 const std::vector<SceneField>& scene_fields();
 
+// The pointer of the field of `kind` whose last key is `key` ("dt" gives /time/dt in a
+// free scene, /numerics/dt in a simple_shear one), for error messages.
+std::string pointer_for(const std::string& kind, const std::string& key);
+
 // Fills `scene` from a schema-valid document through the table. scene.kind and
 // scene.source_dir must be set first (a relative specimen.file is joined to source_dir
 // when that is not empty).

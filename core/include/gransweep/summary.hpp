@@ -17,6 +17,11 @@ nlohmann::json provenance_json();
 
 // Writes text to path through a temporary file in the same directory and a rename, so
 // a reader sees either the old file or the whole new one, never a partial write.
+// summary.json, written atomically after checking that every number in it is finite (a
+// NaN or inf would be written as null): one that is not is a numerical failure naming its
+// JSON pointer, and no summary is written.
+void write_summary(const std::string& path, const nlohmann::json& summary);
+
 void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace gransweep

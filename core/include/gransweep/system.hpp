@@ -142,6 +142,11 @@ class System {
   void measure_kinetic();  // kinetic_chunks_ without a kick (phase starts)
   void update_ledger(bool initial);
   [[noreturn]] void report_non_finite() const;
+  // The neighbour list rebuilt; a list past its bound is a numerical failure at this step.
+  std::size_t rebuild_neighbours();
+  // A ledger that overflowed (a speed whose square is beyond double precision) is a
+  // numerical failure naming the fastest particle.
+  void check_ledger_finite() const;
   void apply_local_damping();
   void index_groups();
   void select_kernel();
