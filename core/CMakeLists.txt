@@ -9,6 +9,8 @@ add_library(gransweep_core
   src/scene_fields.cpp
   src/layer_structure.cpp
   src/json_schema.cpp
+  src/json_input.cpp
+  src/message_text.cpp
   src/stable_dt.cpp
   src/neighbor_list.cpp
   src/system.cpp

@@ -15,7 +15,9 @@
 
 #include "gransweep/embedded_schemas.hpp"
 #include "gransweep/errors.hpp"
+#include "gransweep/json_input.hpp"
 #include "gransweep/json_schema.hpp"
+#include "gransweep/message_text.hpp"
 #include "gransweep/runner_embedded.hpp"
 #include "gransweep/scene.hpp"
 #include "gransweep/scene_fields.hpp"
@@ -65,9 +67,9 @@ std::string untagged(const char* what) {
   return s;
 }
 
-// "/grid" + "/contact/mu_p" -> "/grid/~1contact~1mu_p".
+// "/grid" + "/contact/mu_p" -> "/grid/~1contact~1mu_p", as an error line shows it.
 std::string spec_pointer(const std::string& section, const std::string& key) {
-  return section + json_pointer({key});
+  return echoed(section + json_pointer({key}));
 }
 
 // Shown value: short enough for one error line.
@@ -98,7 +100,8 @@ bool within(const std::string& a, const std::string& b) {
 // One swept scene key.
 struct Axis {
   std::string pointer;  // into the scene
-  std::string spec_at;  // "/grid/~1contact~1mu_p" or "/zip/..."
+  std::string spec_at;  // "/grid/~1contact~1mu_p" or "/zip/...", as errors show it
+  std::string shown;    // the pointer as errors show it
   std::vector<std::string> tokens;
   const Json* values = nullptr;
 };
@@ -127,7 +130,7 @@ std::optional<std::string> set_at(Json& scene, const std::vector<std::string>& t
       if (digits) index = std::stoull(t.size() > 18 ? std::string("999999999999999999") : t);
       if (!digits || index >= at->size()) {
         return json_pointer(walked) + " is an array of " + std::to_string(at->size()) +
-               " items, which has no item \"" + t + "\"";
+               " items, which has no item \"" + echoed(t) + "\"";
       }
       if (last) {
         (*at)[index] = value;
@@ -147,8 +150,8 @@ std::optional<std::vector<std::string>> tokens_of(const std::string& pointer) {
   try {
     const Json::json_pointer p(pointer);
     std::vector<std::string> tokens;
-    for (Json::json_pointer q = p; !q.empty(); q.pop_back())
-      tokens.insert(tokens.begin(), q.back());
+    for (Json::json_pointer q = p; !q.empty(); q.pop_back()) tokens.push_back(q.back());
+    std::reverse(tokens.begin(), tokens.end());  // not insert at the front: O(n^2)
     return tokens;
   } catch (const Json::exception&) {
     return std::nullopt;
@@ -157,35 +160,32 @@ std::optional<std::vector<std::string>> tokens_of(const std::string& pointer) {
 
 Json parse_spec(const std::string& text) {
   try {
-    return Json::parse(text);
+    return parse_json_input(text);
   } catch (const Json::exception& e) {
-    throw InvalidInput({"/: invalid JSON: " + untagged(e.what())});
+    throw InvalidInput({"/: invalid JSON: " + echoed(untagged(e.what()))});
   }
 }
-
-// Largest spec or base scene file read (a free scene of 2e6 particles is ~200 MB).
-constexpr std::uintmax_t kMaxInputFileBytes = 256ull << 20;
 
 std::string read_file(const fs::path& path, const std::string& at, const char* what) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     throw InvalidInput(
-        {at + ": cannot read " + what + " \"" + path.string() + "\": it is a directory"});
+        {at + ": cannot read " + what + " \"" + echoed(path.string()) + "\": it is a directory"});
   }
   // Not /dev/zero, a FIFO or a 10 GB file: specs and scenes are small regular files.
   if (fs::exists(path, ec) && !fs::is_regular_file(path, ec)) {
     throw InvalidInput(
-        {at + ": cannot read " + what + " \"" + path.string() + "\": not a regular file"});
+        {at + ": cannot read " + what + " \"" + echoed(path.string()) + "\": not a regular file"});
   }
-  if (const auto bytes = fs::file_size(path, ec); !ec && bytes > kMaxInputFileBytes) {
-    throw InvalidInput({at + ": " + what + " \"" + path.string() + "\" is " +
+  if (const auto bytes = fs::file_size(path, ec); !ec && bytes > kMaxJsonFileBytes) {
+    throw InvalidInput({at + ": " + what + " \"" + echoed(path.string()) + "\" is " +
                         std::to_string(bytes) + " bytes, above the limit of " +
-                        std::to_string(kMaxInputFileBytes)});
+                        std::to_string(kMaxJsonFileBytes)});
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw InvalidInput(
-        {at + ": cannot open " + what + " \"" + path.string() + "\": " + std::strerror(errno)});
+    throw InvalidInput({at + ": cannot open " + what + " \"" + echoed(path.string()) +
+                        "\": " + std::strerror(errno)});
   }
   std::ostringstream text;
   text << in.rdbuf();
@@ -213,7 +213,7 @@ Base load_base(const Json& spec, const fs::path& spec_dir) {
   const bool climbs =
       std::any_of(given.begin(), given.end(), [](const fs::path& part) { return part == ".."; });
   if (given.is_absolute() || climbs || given.empty()) {
-    throw InvalidInput({"/base: \"" + given.string() +
+    throw InvalidInput({"/base: \"" + echoed(given.string()) +
                         "\" must be a relative path inside the spec's directory (no leading "
                         "'/', no '..'), or an inline scene object"});
   }
@@ -224,22 +224,23 @@ Base load_base(const Json& spec, const fs::path& spec_dir) {
   const auto [dir_end, unused] =
       std::mismatch(real_dir.begin(), real_dir.end(), real.begin(), real.end());
   if (!ec && dir_end != real_dir.end()) {
-    throw InvalidInput({"/base: \"" + given.string() +
+    throw InvalidInput({"/base: \"" + echoed(given.string()) +
                         "\" leads outside the spec's directory "
                         "(through a symlink, to " +
-                        real.string() + ")"});
+                        echoed(real.string()) + ")"});
   }
   const std::string text = read_file(path, "/base", "base scene file");
   try {
-    Json scene = Json::parse(text);
+    Json scene = parse_json_input(
+        text, "/base: the base scene file \"" + echoed(path.string()) + "\" is refused at ");
     if (!scene.is_object()) {
-      throw InvalidInput(
-          {"/base: the base scene file \"" + path.string() + "\" does not hold a JSON object"});
+      throw InvalidInput({"/base: the base scene file \"" + echoed(path.string()) +
+                          "\" does not hold a JSON object"});
     }
     return {std::move(scene), path.parent_path().string()};
   } catch (const Json::exception& e) {
-    throw InvalidInput({"/base: the base scene file \"" + path.string() +
-                        "\" is not valid JSON: " + untagged(e.what())});
+    throw InvalidInput({"/base: the base scene file \"" + echoed(path.string()) +
+                        "\" is not valid JSON: " + echoed(untagged(e.what()))});
   }
 }
 
@@ -250,13 +251,18 @@ std::vector<Axis> axes_of(const Json& spec, const char* key, Errors& errors) {
   if (it == spec.end()) return axes;
   const std::string section = std::string("/") + key;
   for (const auto& [pointer, values] : it->items()) {
-    Axis axis{pointer, spec_pointer(section, pointer), {}, &values};
+    Axis axis{pointer, spec_pointer(section, pointer), echoed(pointer), {}, &values};
     auto tokens = tokens_of(pointer);
     if (!tokens) {
       errors.add(axis.spec_at + ": not a JSON pointer into the scene (like \"/contact/mu_p\": " +
                  "it starts with \"/\", and \"~\" is written \"~0\")");
     } else if (tokens->empty()) {
       errors.add(axis.spec_at + ": the pointer must name a key of the scene, not the whole scene");
+    } else if (tokens->size() > static_cast<std::size_t>(kMaxJsonDepth)) {
+      // Setting it would nest the scene that deep (set_at creates the missing objects).
+      errors.add(axis.spec_at + ": the pointer has " + std::to_string(tokens->size()) +
+                 " reference tokens, more than a scene may nest (" + std::to_string(kMaxJsonDepth) +
+                 ")");
     } else {
       axis.tokens = std::move(*tokens);
       axes.push_back(std::move(axis));
@@ -295,11 +301,11 @@ void attribute(const std::vector<std::string>& lines, bool schema, const char* s
       if (at != "/" && within(p, at) && at != p) {
         // The error sits on an object the pointer walks through: the key path itself is
         // wrong, whatever the value.
-        errors.add(s.axis->spec_at + ": the scene has no key " + p + " (" + line + ")");
+        errors.add(s.axis->spec_at + ": the scene has no key " + s.axis->shown + " (" + line + ")");
         placed = true;
       } else if (at == p && message.rfind("unknown key", 0) == 0) {
         const auto open = message.find(" (allowed");
-        errors.add(s.axis->spec_at + ": the scene has no key " + p +
+        errors.add(s.axis->spec_at + ": the scene has no key " + s.axis->shown +
                    (open == std::string::npos ? "" : message.substr(open)));
         placed = true;
       } else if (within(at, p)) {
@@ -383,10 +389,10 @@ Sweep load_sweep_text(const std::string& text, const std::string& spec_dir_text)
     for (std::size_t j = 0; j < all.size(); ++j) {
       if (i == j) continue;
       if (all[i]->pointer == all[j]->pointer && i < j) {
-        errors.add(all[j]->spec_at + ": " + all[j]->pointer + " is already swept by " +
+        errors.add(all[j]->spec_at + ": " + all[j]->shown + " is already swept by " +
                    all[i]->spec_at);
       } else if (all[i]->pointer != all[j]->pointer && within(all[j]->pointer, all[i]->pointer)) {
-        errors.add(all[j]->spec_at + ": " + all[j]->pointer + " lies inside " + all[i]->pointer +
+        errors.add(all[j]->spec_at + ": " + all[j]->shown + " lies inside " + all[i]->shown +
                    ", which " + all[i]->spec_at + " already sets");
       }
     }
@@ -459,8 +465,8 @@ Sweep load_sweep_text(const std::string& text, const std::string& spec_dir_text)
       bool set_ok = true;
       for (const Setting& s : settings) {
         if (auto problem = set_at(scene, s.axis->tokens, (*s.axis->values)[s.index])) {
-          errors.add(s.axis->spec_at + ": the scene has no key " + s.axis->pointer + " (" +
-                     *problem + ")");
+          errors.add(s.axis->spec_at + ": the scene has no key " + s.axis->shown + " (" + *problem +
+                     ")");
           set_ok = false;
         }
       }

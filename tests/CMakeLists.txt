@@ -1,5 +1,6 @@
 add_executable(gransweep_tests
   test_scene_loader.cpp
+  test_json_input.cpp
   test_contact_law.cpp
   test_contact_law_lanes.cpp
   test_lane_transpose.cpp

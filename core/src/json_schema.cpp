@@ -32,6 +32,8 @@
 #include <valijson/schema_parser.hpp>
 #include <valijson/validator.hpp>
 
+#include "gransweep/message_text.hpp"
+
 namespace gransweep {
 namespace {
 
@@ -100,8 +102,9 @@ Tokens tokens_of(const std::vector<std::string>& context) {
   return tokens;
 }
 
+// A pointer as an error line shows it: a 1 MB key is cut, control characters escaped.
 std::string shown(const std::string& pointer) {
-  return pointer.empty() ? "/" : pointer;
+  return pointer.empty() ? "/" : echoed(pointer);
 }
 
 std::optional<std::size_t> index_of(const std::string& token) {
@@ -466,7 +469,7 @@ std::vector<std::string> unknown_keys(const Resolver& resolver, const Json& doc,
   for (const auto& k : unknown) {
     Tokens at = tokens;
     at.push_back(k);
-    lines.push_back(json_pointer(at) + ": unknown key" + tail);
+    lines.push_back(shown(json_pointer(at)) + ": unknown key" + tail);
   }
   return lines;
 }
@@ -477,7 +480,7 @@ std::vector<std::string> reword(const Resolver& resolver, const Json& doc, const
   if (auto key = quoted_after(text, "Missing required property '")) {
     Tokens at = tokens;
     at.push_back(*key);
-    return {json_pointer(at) + ": missing required key"};
+    return {shown(json_pointer(at)) + ": missing required key"};
   }
   if (auto key = quoted_after(text,
                               "Object contains a property that could not be validated using "

@@ -1,5 +1,6 @@
 // Scene loading in four stages, each reporting every problem it finds at once:
-//   1. JSON syntax,
+//   1. JSON syntax and the strict input rules (gransweep/json_input.hpp: nesting depth,
+//      duplicate keys, NUL characters),
 //   2. the JSON Schema (schemas/scene.schema.json, embedded at build time), which also
 //      refuses the keys of the other kind,
 //   3. the values, read through the scene field table (scene_fields.hpp), with its
@@ -19,7 +20,9 @@
 
 #include "gransweep/embedded_schemas.hpp"
 #include "gransweep/errors.hpp"
+#include "gransweep/json_input.hpp"
 #include "gransweep/json_schema.hpp"
+#include "gransweep/message_text.hpp"
 #include "gransweep/run_limits.hpp"
 #include "gransweep/scene.hpp"
 #include "gransweep/scene_fields.hpp"
@@ -64,7 +67,7 @@ std::string position(const std::string& text, std::size_t pos) {
 
 Json parse(const std::string& text) {
   try {
-    return Json::parse(text);
+    return parse_json_input(text);
   } catch (const Json::parse_error& e) {
     // "parse error at line 3, column 5: syntax error while parsing ...". Found with find,
     // not std::regex: libstdc++'s regex recurses per character, and the message quotes the
@@ -73,9 +76,10 @@ Json parse(const std::string& text) {
     const auto at = what.find("at line ");
     const auto colon = at == std::string::npos ? at : what.find(": ", at);
     if (colon != std::string::npos) {
-      fail({"/: invalid JSON " + what.substr(at, colon - at) + ": " + what.substr(colon + 2)});
+      fail({"/: invalid JSON " + what.substr(at, colon - at) + ": " +
+            echoed(what.substr(colon + 2))});
     }
-    fail({"/: invalid JSON: " + what});
+    fail({"/: invalid JSON: " + echoed(what)});
   } catch (const Json::exception& e) {
     // e.g. out_of_range.406 "number overflow parsing '1e400'", which has no position:
     // locate the quoted token ourselves.
@@ -84,9 +88,9 @@ Json parse(const std::string& text) {
     if (open != std::string::npos && close > open + 1) {
       const auto pos = text.find(what.substr(open + 1, close - open - 1));
       if (pos != std::string::npos)
-        fail({"/: invalid JSON at " + position(text, pos) + ": " + what});
+        fail({"/: invalid JSON at " + position(text, pos) + ": " + echoed(what)});
     }
-    fail({"/: invalid JSON: " + what});
+    fail({"/: invalid JSON: " + echoed(what)});
   }
 }
 
