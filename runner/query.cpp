@@ -10,6 +10,7 @@
 #include <ostream>
 #include <set>
 
+#include "gransweep/message_text.hpp"
 #include "point_view.hpp"
 #include "results_view.hpp"
 #include "where_parser.hpp"
@@ -21,11 +22,23 @@ namespace {
   throw DbError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
 }
 
+// The filter around a 0-based position, on one line, with a caret under it: at most
+// 60 characters before and 20 after, control characters escaped (the caret counts them).
+std::string caret_excerpt(const std::string& text, std::size_t position) {
+  constexpr std::size_t kBefore = 60, kAfter = 20;
+  position = std::min(position, text.size());
+  const std::size_t from = position > kBefore ? position - kBefore : 0;
+  const std::string head = (from > 0 ? "..." : "") + printable(text.substr(from, position - from));
+  const std::string tail =
+      printable(text.substr(position, kAfter)) + (position + kAfter < text.size() ? "..." : "");
+  return "  " + head + tail + "\n  " + std::string(head.size(), ' ') + "^";
+}
+
 class Stmt {
  public:
   Stmt(sqlite3* db, const std::string& sql) : db_(db) {
     if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK) {
-      fail(db, "cannot prepare \"" + sql + "\"");
+      fail(db, "cannot prepare the query");  // its SQL is generated: never shown
     }
   }
   ~Stmt() { sqlite3_finalize(stmt_); }
@@ -95,14 +108,15 @@ std::string cell_text(const QueryCell& c) {
   return "";
 }
 
-// Tables are read by people: four significant digits (csv and json stay exact).
+// Tables are read by people: four significant digits (csv and json stay exact), and
+// control characters escaped (a string from the database must not drive the terminal).
 std::string table_cell_text(const QueryCell& c) {
   if (const auto* d = std::get_if<double>(&c)) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.4g", *d);
     return buf;
   }
-  return cell_text(c);
+  return printable(cell_text(c));
 }
 
 bool is_number(const QueryCell& c) {
@@ -138,9 +152,15 @@ std::vector<std::string> split_columns(const std::string& list) {
     const auto last = name.find_last_not_of(" \t");
     name = first == std::string::npos ? "" : name.substr(first, last - first + 1);
     if (name.empty()) {
-      throw QueryError("--columns: an empty column name in \"" + list + "\"");
+      throw QueryError("--columns: an empty column name at name " + std::to_string(out.size() + 1) +
+                       " of \"" + echoed(list) + "\"");
     }
     out.push_back(std::move(name));
+    if (out.size() > kMaxQueryColumns) {
+      throw QueryError("--columns: more than " + std::to_string(kMaxQueryColumns) +
+                       " names (name " + std::to_string(out.size()) +
+                       " is one too many), the most a query may show");
+    }
     if (comma == std::string::npos) return out;
     start = comma + 1;
   }
@@ -152,7 +172,7 @@ QueryResult run_query(sqlite3* db, const QueryOptions& options) {
   result.columns = options.columns.empty() ? known : options.columns;
   for (const std::string& c : result.columns) {
     if (std::find(known.begin(), known.end(), c) == known.end()) {
-      throw QueryError("--columns: unknown column \"" + c +
+      throw QueryError("--columns: unknown column \"" + echoed(c) +
                        "\" (known columns: " + known_list(known) + ")");
     }
   }
@@ -169,9 +189,8 @@ QueryResult run_query(sqlite3* db, const QueryOptions& options) {
     try {
       where = parse_where(*options.where, known);
     } catch (const WhereError& e) {
-      std::string caret(e.position(), ' ');
-      throw QueryError("--where: " + std::string(e.what()) + "\n  " + *options.where + "\n  " +
-                       caret + "^");
+      throw QueryError("--where: " + std::string(e.what()) + "\n" +
+                       caret_excerpt(*options.where, e.position()));
     }
   }
 
@@ -233,7 +252,7 @@ void write_table(const QueryResult& result, std::ostream& out) {
   std::vector<std::size_t> width(n);
   std::vector<bool> numeric(n, false);
   for (std::size_t c = 0; c < n; ++c) {
-    width[c] = result.columns[c].size();
+    width[c] = printable(result.columns[c]).size();
     bool any = false, all = true;
     for (const auto& row : result.rows) {
       width[c] = std::max(width[c], table_cell_text(row[c]).size());
@@ -249,7 +268,7 @@ void write_table(const QueryResult& result, std::ostream& out) {
   };
   std::string header, rule;
   for (std::size_t c = 0; c < n; ++c) {
-    header += (c ? "  " : "") + pad(result.columns[c], width[c], numeric[c]);
+    header += (c ? "  " : "") + pad(printable(result.columns[c]), width[c], numeric[c]);
     rule += (c ? "  " : "") + std::string(width[c], '-');
   }
   rstrip_line(header);
@@ -265,8 +284,10 @@ void write_table(const QueryResult& result, std::ostream& out) {
 }
 
 void write_csv(const QueryResult& result, std::ostream& out) {
-  auto field = [](const std::string& text) {
-    if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  // CSV is printed to terminals too: control characters escaped, CR and LF included.
+  auto field = [](const std::string& raw) {
+    const std::string text = printable(raw);
+    if (text.find_first_of(",\"") == std::string::npos) return text;
     std::string q = "\"";
     for (char c : text) {
       q += c;

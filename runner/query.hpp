@@ -45,7 +45,11 @@ CampaignDb open_query_db(const std::string& path);
 // through the same SELECT the view would have, so a read-only query never needs to write.
 std::vector<std::string> query_columns(sqlite3* db, bool by_point = false);
 
-// "a,b , c" -> {"a", "b", "c"}; throws QueryError on an empty name.
+// Most names --columns may list (SQLite refuses a result of more than 2000 columns).
+constexpr std::size_t kMaxQueryColumns = 500;
+
+// "a,b , c" -> {"a", "b", "c"}; throws QueryError on an empty name or more than
+// kMaxQueryColumns names.
 std::vector<std::string> split_columns(const std::string& list);
 
 // Rows ordered by campaign_id, then the swept parameters, then job_hash (point). Throws

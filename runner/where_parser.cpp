@@ -6,10 +6,18 @@
 #include <deque>
 #include <system_error>
 
+#include "gransweep/message_text.hpp"
+
 namespace gransweep::runner {
 namespace {
 
 constexpr int kMaxDepth = 64;
+// The size of a filter, bounded in three ways: SQLite refuses an expression deeper than
+// 1000 (a flat chain of ANDs nests one level per term), and each token and condition
+// costs parsing and binding.
+constexpr std::size_t kMaxChars = kMaxWhereChars;
+constexpr std::size_t kMaxTokens = 1024;
+constexpr std::size_t kMaxConditions = 256;
 constexpr const char* kExpectedToken =
     "expected a column, a number, a quoted string, an operator, a parenthesis, a comma, AND, "
     "OR, NOT, IS, NULL or IN";
@@ -93,12 +101,13 @@ Token Lexer::next() {
           while (k < n && digit(s[k])) ++k;
           j = k;
         } else {
-          throw WhereError(
-              j, "expected the digits of an exponent after \"" + s.substr(i, j + 1 - i) + "\"");
+          throw WhereError(j, "expected the digits of an exponent after \"" +
+                                  echoed(s.substr(i, j + 1 - i), 60) + "\"");
         }
       }
       if (j < n && (ident_char(s[j]))) {
-        throw WhereError(j, "expected a number, found \"" + s.substr(i, j + 1 - i) + "...\"");
+        throw WhereError(
+            j, "expected a number, found \"" + echoed(s.substr(i, j + 1 - i), 60) + "...\"");
       }
       t.kind = Kind::kNumber;
       t.text = t.value = s.substr(i, j - i);
@@ -175,11 +184,11 @@ std::string describe(const Token& t) {
       return "the end of the filter";
     case Kind::kSingleQuoted:
     case Kind::kDoubleQuoted:
-      return "the string " + t.text;
+      return "the string " + echoed(t.text, 60);
     case Kind::kNumber:
-      return "the number " + t.text;
+      return "the number " + echoed(t.text, 60);
     default:
-      return any_keyword(t) ? "the keyword " + t.text : "\"" + t.text + "\"";
+      return any_keyword(t) ? "the keyword " + t.text : "\"" + echoed(t.text, 60) + "\"";
   }
 }
 
@@ -223,6 +232,11 @@ class Parser {
   }
   Token take() {
     peek();
+    if (++taken_ > kMaxTokens) {
+      throw WhereError(ahead_.front().pos, "the filter has more than " +
+                                               std::to_string(kMaxTokens) +
+                                               " tokens, the most a filter may have");
+    }
     Token t = std::move(ahead_.front());
     ahead_.pop_front();
     return t;
@@ -263,6 +277,10 @@ class Parser {
       }
       take();
       return "(" + inner + ")";
+    }
+    if (++conditions_ > kMaxConditions) {
+      throw WhereError(peek().pos, "the filter has more than " + std::to_string(kMaxConditions) +
+                                       " conditions, the most a filter may have");
     }
     const std::string col = column();
     const Token& t = peek();
@@ -320,8 +338,8 @@ class Parser {
     const Token& t = peek();
     if (t.kind == Kind::kIdent && !any_keyword(t)) {
       if (peek(1).kind == Kind::kLParen) {
-        throw WhereError(t.pos,
-                         "function calls are not allowed (\"" + t.text + "(\"): expected a column");
+        throw WhereError(t.pos, "function calls are not allowed (\"" + echoed(t.text, 60) +
+                                    "(\"): expected a column");
       }
     } else if (t.kind != Kind::kDoubleQuoted) {
       throw WhereError(t.pos, "expected NOT, '(' or a column, found " + describe(t));
@@ -334,8 +352,8 @@ class Parser {
     }
     std::string list;
     for (const std::string& k : known_) list += (list.empty() ? "" : ", ") + k;
-    throw WhereError(t.pos,
-                     "unknown column \"" + t.value + "\" (expected a known column: " + list + ")");
+    throw WhereError(t.pos, "unknown column \"" + echoed(t.value, 60) +
+                                "\" (expected a known column: " + list + ")");
   }
 
   void value() {
@@ -366,13 +384,14 @@ class Parser {
     double d = 0;
     const auto r = std::from_chars(first, last, d);
     if (r.ec != std::errc() || r.ptr != last || !std::isfinite(d)) {
-      throw WhereError(t.pos, "the number " + t.text + " is out of range");
+      throw WhereError(t.pos, "the number " + echoed(t.text, 60) + " is out of range");
     }
     return d;
   }
 
   Lexer lexer_;
   std::deque<Token> ahead_;
+  std::size_t taken_ = 0, conditions_ = 0;
   const std::vector<std::string>& known_;
   WhereClause clause_;
 };
@@ -384,6 +403,11 @@ WhereError::WhereError(std::size_t position, const std::string& message)
       position_(position) {}
 
 WhereClause parse_where(const std::string& text, const std::vector<std::string>& known_columns) {
+  if (text.size() > kMaxChars) {
+    throw WhereError(kMaxChars, "the filter is " + std::to_string(text.size()) +
+                                    " characters long, more than the " + std::to_string(kMaxChars) +
+                                    " a filter may have");
+  }
   return Parser(text, known_columns).parse();
 }
 

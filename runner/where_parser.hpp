@@ -27,6 +27,10 @@
 
 namespace gransweep::runner {
 
+// Longest filter text; a filter also has at most 1024 tokens, 256 conditions and 64 levels
+// of nesting (parentheses, NOT), each refused with its position (where_parser.cpp).
+constexpr std::size_t kMaxWhereChars = 8192;
+
 using WhereValue = std::variant<long long, double, std::string>;
 
 struct WhereClause {

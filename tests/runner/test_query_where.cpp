@@ -229,8 +229,13 @@ TEST(WhereParser, RejectsMalformedFilters) {
   EXPECT_NE(r.second.find("found the keyword AND"), std::string::npos);
 
   // Deep nesting is an error, not a stack overflow.
-  r = rejection(std::string(100000, '(') + "mu_s_mean > 0" + std::string(100000, ')'));
+  r = rejection(std::string(1000, '(') + "mu_s_mean > 0" + std::string(1000, ')'));
   EXPECT_NE(r.second.find("nested too deeply"), std::string::npos);
-  r = rejection(std::string(100000, 'N') + "x");  // one long unknown identifier
+  r = rejection(std::string(5000, 'N') + "x");  // one long unknown identifier, echoed cut
   EXPECT_NE(r.second.find("unknown column"), std::string::npos);
+  EXPECT_LT(r.second.size(), 600u);
+  // Longer texts are refused before any of that, at the limit.
+  r = rejection(std::string(100000, '(') + "mu_s_mean > 0" + std::string(100000, ')'));
+  EXPECT_EQ(r.first, 8192u);
+  EXPECT_NE(r.second.find("characters long"), std::string::npos);
 }

@@ -10,6 +10,8 @@ namespace gransweep {
 
 // Longest piece of input text an error message echoes.
 constexpr std::size_t kMaxEchoedChars = 200;
+// Longest error line printed: a line echoes a few values.
+constexpr std::size_t kMaxErrorLineChars = 1000;
 
 // s cut to at most `limit` bytes (between UTF-8 characters), with "..." when it was cut.
 std::string clipped(std::string_view s, std::size_t limit = kMaxEchoedChars);
