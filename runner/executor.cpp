@@ -313,8 +313,13 @@ class Runner {
     args.insert(args.end(), {"--quiet", "--threads", std::to_string(threads_)});
 
     const fs::path log = dir / "worker.log";
-    const int fd =
-        ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0644);
+    // Anything but a regular file there (a FIFO would block the open) is replaced.
+    std::error_code ec;
+    if (const auto st = fs::symlink_status(log, ec); fs::exists(st) && !fs::is_regular_file(st)) {
+      fs::remove(log, ec);
+    }
+    const int fd = ::open(
+        log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0644);
     if (fd < 0) {
       mark(hash, "failed", std::nullopt,
            "cannot open " + log.string() + ": " + std::strerror(errno));

@@ -2,13 +2,15 @@
 
 #include <sqlite3.h>
 
-#include <fstream>
-#include <sstream>
 #include <vector>
 
 #include "campaign_db.hpp"
+#include "gransweep/errors.hpp"
+#include "gransweep/json_input.hpp"
+#include "gransweep/message_text.hpp"
 #include "gransweep/run_outputs.hpp"
 #include "results_view.hpp"
+#include "run_dir_file.hpp"
 
 namespace gransweep::runner {
 namespace {
@@ -46,23 +48,16 @@ std::string string_at(const nlohmann::json& j, const char* a, const char* b) {
 RunSummary read_summary(const std::filesystem::path& run_dir) {
   const std::filesystem::path path = run_dir / "summary.json";
   const std::string prefix = "summary.json missing or unreadable: ";
-  std::error_code ec;
-  const auto bytes = std::filesystem::file_size(path, ec);
-  if (!ec && bytes > kMaxSummaryBytes) {
-    throw SummaryError(prefix + path.string() + " is " + std::to_string(bytes) +
-                       " bytes, more than the " + std::to_string(kMaxSummaryBytes) +
-                       " a run summary may have");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SummaryError(prefix + "cannot open " + path.string());
-  std::ostringstream text;
-  text << in.rdbuf();
   RunSummary out;
-  out.text = text.str();
   try {
-    out.json = nlohmann::json::parse(out.text);
+    out.text = read_run_dir_file(path, kMaxSummaryBytes);
+    out.json = parse_json_input(out.text);
+  } catch (const RunDirFileError& e) {
+    throw SummaryError(prefix + e.what());
+  } catch (const InvalidInput& e) {  // nested too deep, a key twice, a NUL
+    throw SummaryError(prefix + echoed(path.string()) + ": " + e.what());
   } catch (const nlohmann::json::exception& e) {
-    throw SummaryError(prefix + path.string() + ": " + e.what());
+    throw SummaryError(prefix + echoed(path.string()) + ": " + echoed(e.what()));
   }
   if (!out.json.is_object()) throw SummaryError(prefix + path.string() + ": not a JSON object");
   for (const char* key : {"kind", "particles", "wall_seconds", "provenance"}) {

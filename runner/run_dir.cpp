@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cstring>
 #include <deque>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 
 #include "campaign_db.hpp"
+#include "gransweep/json_input.hpp"
 #include "gransweep/summary.hpp"
+#include "run_dir_file.hpp"
 
 namespace gransweep::runner {
 
@@ -39,9 +41,17 @@ void remove_partial_files(const fs::path& run_dir) {
   }
 }
 
-// The last `lines` lines of worker.log written by the latest attempt (after its header).
+// The last `lines` lines of worker.log written by the latest attempt (after its header),
+// from the log's last kLogTailBytes (a worker may write a log of any size, or none).
 std::string log_tail(const fs::path& log, std::size_t lines) {
-  std::ifstream in(log, std::ios::binary);
+  constexpr std::uintmax_t kLogTailBytes = 256 << 10;
+  std::string text;
+  try {
+    text = read_run_dir_file(log, kLogTailBytes, Oversize::kReadTail);
+  } catch (const RunDirFileError& e) {
+    return e.what();
+  }
+  std::istringstream in(text);
   std::deque<std::string> tail;
   std::string line;
   while (std::getline(in, line)) {
@@ -63,7 +73,7 @@ std::string log_tail(const fs::path& log, std::size_t lines) {
 // specimen.h5 as its specimen.file (specimen_file, absolute).
 nlohmann::json run_scene(const std::string& scene_json, bool specimen_job,
                          const std::string& specimen_file) {
-  nlohmann::json scene = nlohmann::json::parse(scene_json);
+  nlohmann::json scene = parse_json_input(scene_json);  // the database may be hostile too
   if (!specimen_file.empty()) scene["specimen"]["file"] = specimen_file;
   if (!specimen_job && scene.value("kind", "") == "simple_shear") {
     nlohmann::json& out = scene["output"];
@@ -81,10 +91,11 @@ namespace {
 // True when the directory's scene.json holds the same JSON as `expected` (dem-run rewrites
 // the file of a shear run, so the text may differ while the scene is the same).
 bool holds_scene(const fs::path& dir, const nlohmann::json& expected) {
-  std::ifstream in(dir / "scene.json", std::ios::binary);
-  if (!in) return false;
-  const nlohmann::json there = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  return !there.is_discarded() && there == expected;
+  try {
+    return parse_json_input(read_run_dir_file(dir / "scene.json", kMaxJsonFileBytes)) == expected;
+  } catch (const std::exception&) {  // missing, not a regular file, not JSON: not this job's
+    return false;
+  }
 }
 
 }  // namespace

@@ -51,6 +51,10 @@ std::string check_outputs(const std::string& dir, const nlohmann::json& manifest
     const auto bytes = expected.is_object() ? expected.value("bytes", std::uint64_t{0}) : 0;
     const std::string sha = expected.is_object() ? expected.value("sha256", "") : "";
     std::error_code ec;
+    // Only a regular file of the run directory: not a symlink to elsewhere, not a FIFO.
+    if (const auto st = fs::symlink_status(path, ec); !ec && !fs::is_regular_file(st)) {
+      return name + " is not a regular file (a symlink, FIFO, device or directory)";
+    }
     const auto size = fs::file_size(path, ec);
     if (ec) return name + " is missing: the run wrote it (" + std::to_string(bytes) + " bytes)";
     if (size != bytes) {

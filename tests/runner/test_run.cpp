@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -268,31 +269,74 @@ TEST(DemSweepRun, GravitySweepRunsEachGravity) {
   }
 }
 
+// Two free jobs a and b, run to done: their results by hash.
+std::map<std::string, json> run_two_jobs(const ScratchDir& dir, const fs::path& db, std::string* a,
+                                         std::string* b) {
+  submit(write_spec(dir, "two", free_base(), {{"/contact/mu_p", {0.1, 0.5}}}), db, dir);
+  const auto r = dem_sweep("run --db " + quoted(db.string()) + " --quiet", dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  Db d(db);
+  const auto hashes = d.rows("SELECT hash FROM jobs ORDER BY hash");
+  EXPECT_EQ(hashes.size(), 2u);
+  *a = hashes.at(0).at(0);
+  *b = hashes.at(1).at(0);
+  return results_by_hash(d);
+}
+
+// The job as a runner killed after its worker finished leaves it: running, nothing
+// ingested (its run directory holds whatever the test put there).
+void as_if_runner_died_before_ingest(Db& d, const std::string& hash) {
+  d.rows("DELETE FROM results WHERE job_hash = '" + hash + "'");
+  d.rows("DELETE FROM provenance WHERE job_hash = '" + hash + "'");
+  d.rows("UPDATE jobs SET state = 'running', pid = NULL WHERE hash = '" + hash + "'");
+}
+
 TEST(DemSweepRun, ResultOfAnotherSceneInTheRunDirIsNotIngested) {
   ScratchDir dir;
   const fs::path db = dir / "c.db";
-  submit(write_spec(dir, "two", free_base(), {{"/contact/mu_p", {0.1, 0.5}}}), db, dir);
-  auto r = dem_sweep("run --db " + quoted(db.string()) + " --quiet", dir.path());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  Db d(db);
-  const auto before = results_by_hash(d);
-  const auto hashes = d.rows("SELECT hash FROM jobs ORDER BY hash");
-  ASSERT_EQ(hashes.size(), 2u);
-  const std::string a = hashes[0][0], b = hashes[1][0];
+  std::string a, b;
+  const auto before = run_two_jobs(dir, db, &a, &b);
   ASSERT_NE(before.at(a), before.at(b));
+  Db d(db);
   for (const char* f : {"summary.json", "scene.json"}) {
     fs::copy_file(runs_dir(db) / a / f, runs_dir(db) / b / f, fs::copy_options::overwrite_existing);
   }
-  d.rows("DELETE FROM results WHERE job_hash = '" + b + "'");
-  d.rows("DELETE FROM provenance WHERE job_hash = '" + b + "'");
-  d.rows("UPDATE jobs SET state = 'running', pid = NULL WHERE hash = '" + b + "'");
-  r = dem_sweep("run --db " + quoted(db.string()) + " --quiet", dir.path());
+  as_if_runner_died_before_ingest(d, b);
+  auto r = dem_sweep("run --db " + quoted(db.string()) + " --quiet", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(results_by_hash(d), before);  // b's own result, not a's
   const std::string log = read_file(runs_dir(db) / b / "worker.log");
   EXPECT_NE(log.find("=== dem-sweep: attempt"), log.rfind("=== dem-sweep: attempt")) << log;
   EXPECT_EQ(json::parse(read_file(runs_dir(db) / b / "scene.json")),
             json::parse(d.text("SELECT scene_json FROM jobs WHERE hash = '" + b + "'")));
+}
+
+// A run directory's files are read only as its own regular files: a summary.json that
+// is a symlink to another run's result is not ingested, and a summary.json or worker.log
+// that is a FIFO blocks nothing (the job runs afresh).
+TEST(DemSweepRun, RunDirFilesThatAreSymlinksOrFifosAreNeitherFollowedNorBlocking) {
+  ScratchDir dir;
+  const fs::path db = dir / "c.db";
+  std::string a, b;
+  const auto before = run_two_jobs(dir, db, &a, &b);
+  Db d(db);
+  const fs::path b_dir = runs_dir(db) / b;
+  for (const std::string kind : {"symlink", "fifo"}) {
+    SCOPED_TRACE(kind);
+    fs::remove(b_dir / "summary.json");
+    if (kind == "symlink") {
+      fs::create_symlink(runs_dir(db) / a / "summary.json", b_dir / "summary.json");
+    } else {
+      ASSERT_EQ(::mkfifo((b_dir / "summary.json").c_str(), 0644), 0);
+      fs::remove(b_dir / "worker.log");
+      ASSERT_EQ(::mkfifo((b_dir / "worker.log").c_str(), 0644), 0);
+    }
+    as_if_runner_died_before_ingest(d, b);
+    const pid_t runner = spawn_dem_sweep({"run", "--db", db.string(), "--quiet"}, dir / "run.log");
+    ASSERT_EQ(wait_child(runner, 120), 0) << read_file(dir / "run.log");
+    EXPECT_EQ(results_by_hash(d), before);  // b's own result, run again
+    EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(b_dir / "summary.json")));
+  }
 }
 
 // Jobs another host's runner left running are not run twice from here: the runner warns,
