@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <set>
 
+#include "gransweep/errors.hpp"
+#include "gransweep/message_text.hpp"
 #include "gransweep/runner_embedded.hpp"
 #include "gransweep/shear_series.hpp"
 #include "results_view.hpp"
@@ -17,7 +19,8 @@ namespace {
 const char* const kStates[] = {"pending", "running", "done", "failed", "cancelled"};
 
 [[noreturn]] void fail(sqlite3* db, const std::string& what) {
-  throw DbError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
+  throw DbError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"),
+                db ? sqlite3_extended_errcode(db) : SQLITE_NOMEM);
 }
 
 long long scalar(sqlite3* db, const char* sql) {
@@ -41,39 +44,82 @@ std::string uri_path(const std::string& path) {
   return out;
 }
 
-// Schema 3 added results columns, all after summary_json: every column of schema.sql's
-// results table that the database lacks is appended, in schema order and with its type.
-void add_missing_results_columns(CampaignDb& db) {
-  std::set<std::string> have;
-  {
-    Statement info(db.handle(), "SELECT name FROM pragma_table_info('results')");
-    while (info.step()) have.insert(info.column_text(0));
-  }
+// The tables of schema.sql, each with its columns (name, type) in schema order.
+using SchemaColumns = std::vector<std::pair<std::string, std::string>>;
+std::vector<std::pair<std::string, SchemaColumns>> schema_tables() {
   sqlite3* fresh = nullptr;
   if (sqlite3_open(":memory:", &fresh) != SQLITE_OK) {
     sqlite3_close(fresh);
     throw DbError("cannot open an in-memory database to read the schema");
   }
-  std::vector<std::string> alters;
+  std::vector<std::pair<std::string, SchemaColumns>> tables;
   try {
     if (sqlite3_exec(fresh, embedded::kSchemaSql, nullptr, nullptr, nullptr) != SQLITE_OK) {
       fail(fresh, "cannot create the schema in memory");
     }
-    Statement info(fresh, "SELECT name, type FROM pragma_table_info('results') ORDER BY cid");
-    while (info.step()) {
-      if (have.count(info.column_text(0))) continue;
-      alters.push_back("ALTER TABLE results ADD COLUMN " + sql_identifier(info.column_text(0)) +
-                       " " + info.column_text(1));
+    Statement names(fresh,
+                    "SELECT name FROM sqlite_schema WHERE type = 'table' AND name NOT LIKE "
+                    "'sqlite~_%' ESCAPE '~' ORDER BY name");
+    while (names.step()) tables.push_back({names.column_text(0), {}});
+    for (auto& [table, columns] : tables) {
+      Statement info(fresh, "SELECT name, type FROM pragma_table_info(?) ORDER BY cid");
+      info.bind(1, table);
+      while (info.step()) columns.push_back({info.column_text(0), info.column_text(1)});
     }
   } catch (...) {
     sqlite3_close(fresh);
     throw;
   }
   sqlite3_close(fresh);
-  for (const std::string& sql : alters) db.exec(sql.c_str());
+  return tables;
+}
+
+std::set<std::string> columns_of(sqlite3* db, const std::string& table) {
+  std::set<std::string> have;
+  Statement info(db, "SELECT name FROM pragma_table_info(?)");
+  info.bind(1, table);
+  while (info.step()) have.insert(info.column_text(0));
+  return have;
+}
+
+// The campaign tables the database lacks ("" when it has them all): a file that lacks
+// one is not a campaign database, whatever its user_version says.
+std::string missing_table(sqlite3* db) {
+  for (const auto& [table, columns] : schema_tables()) {
+    if (columns_of(db, table).empty()) return table;
+  }
+  return {};
+}
+
+// Every later schema only added columns (jobs.slurm_job in 2, results columns in 3 and
+// 4): each column of schema.sql that a table lacks is appended, in schema order and with
+// its type. Idempotent, so a database whose user_version is lower than its columns (a
+// relabelled file, an upgrade cut short) is upgraded all the same.
+void add_missing_columns(CampaignDb& db) {
+  for (const auto& [table, columns] : schema_tables()) {
+    const std::set<std::string> have = columns_of(db.handle(), table);
+    for (const auto& [name, type] : columns) {
+      if (have.count(name)) continue;
+      db.exec(("ALTER TABLE " + sql_identifier(table) + " ADD COLUMN " + sql_identifier(name) +
+               " " + type)
+                  .c_str());
+    }
+  }
+}
+
+// PRAGMA quick_check's first finding, or "" for a sound file (it reads every page; a
+// campaign database of 10^5 jobs takes well under a second).
+std::string damage(sqlite3* db) {
+  Statement check(db, "PRAGMA quick_check(1)");
+  const std::string first = check.step() ? check.column_text(0) : std::string("no answer");
+  return first == "ok" ? std::string() : first;
 }
 
 }  // namespace
+
+bool DbError::disk_full() const {
+  return (sqlite_code_ & 0xff) == SQLITE_FULL;
+}
 
 const char* code_version() {
   return GRANSWEEP_CODE_VERSION;
@@ -83,7 +129,8 @@ const char* code_version() {
 
 Statement::Statement(sqlite3* db, const char* sql) : db_(db) {
   if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) {
-    fail(db, std::string("cannot prepare \"") + sql + "\"");
+    // The statement's opening words only: some SQL is generated (never shown whole).
+    fail(db, "cannot prepare \"" + clipped(sql, 60) + "\"");
   }
 }
 
@@ -118,7 +165,7 @@ bool Statement::step() {
   const int rc = sqlite3_step(stmt_);
   if (rc == SQLITE_ROW) return true;
   if (rc == SQLITE_DONE) return false;
-  fail(db_, std::string("cannot run \"") + sqlite3_sql(stmt_) + "\"");
+  fail(db_, "cannot run \"" + clipped(sqlite3_sql(stmt_), 60) + "\"");
 }
 
 void Statement::reset() {
@@ -152,57 +199,71 @@ bool Statement::column_null(int i) const {
 CampaignDb CampaignDb::open(const std::string& path, bool read_only) {
   sqlite3* db = nullptr;
   int rc;
+  std::error_code ec;
+  const std::string shown = echoed(path);
   if (read_only) {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw DbError("no database at \"" + path + "\"");
-    // Without a -wal file and with a directory nobody here can write (a read-only
-    // filesystem), SQLite cannot create the -shm it needs: read the file as immutable.
-    // (A read-only reader of a writable WAL database leaves the -wal and -shm files
-    // behind; the next writer to close removes them.)
-    const std::string dir = std::filesystem::absolute(path).parent_path().string();
-    const bool immutable =
-        ::access(dir.c_str(), W_OK) != 0 && !std::filesystem::exists(path + "-wal", ec);
+    if (!std::filesystem::exists(path, ec)) {
+      throw InvalidInput({"--db: no database at \"" + shown + "\" (dem-sweep submit creates one)"});
+    }
+    // A reader leaves no file behind. A WAL database has a -wal file exactly while some
+    // connection has it open (the last one to close removes it): without one nothing is
+    // writing it, and it is read as immutable (no locks, no -shm created); with one, the
+    // reader shares the writer's -wal and -shm.
+    const bool immutable = !std::filesystem::exists(path + "-wal", ec);
     const std::string uri =
         "file:" + uri_path(path) + (immutable ? "?mode=ro&immutable=1" : "?mode=ro");
     rc = sqlite3_open_v2(uri.c_str(), &db, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
   } else {
-    std::error_code ec;
     const std::string dir = std::filesystem::absolute(path).parent_path().string();
     if (std::filesystem::exists(path, ec) &&
         (::access(path.c_str(), W_OK) != 0 || ::access(dir.c_str(), W_OK) != 0)) {
-      throw DbError("the database \"" + path +
+      throw DbError("the database \"" + shown +
                     "\" is read-only (no write permission on it or its directory, or a "
                     "read-only filesystem): submit, run, retry and cancel must write it");
     }
     rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
   }
   CampaignDb out(db);  // closes db whatever happens next
-  if (rc != SQLITE_OK) fail(db, "cannot open the database \"" + path + "\"");
+  if (rc != SQLITE_OK) fail(db, "cannot open the database \"" + shown + "\"");
   sqlite3_busy_timeout(db, 5000);
   // A database file may come from elsewhere: its schema (views, triggers) gets no
   // functions with side effects, and SQL cannot corrupt the file on purpose.
   sqlite3_db_config(db, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
   out.exec("PRAGMA trusted_schema = OFF");
   out.exec("PRAGMA foreign_keys = ON");
+  // Everything up to the WAL switch only reads: a file refused here is left as it was.
   // Reading user_version also tells a non-database file apart ("file is not a database").
   const long long version = scalar(db, "PRAGMA user_version");
   if (version > kSchemaVersion) {
-    throw DbError("\"" + path + "\" has campaign schema version " + std::to_string(version) +
+    throw DbError("\"" + shown + "\" has campaign schema version " + std::to_string(version) +
                   "; this dem-sweep knows version " + std::to_string(kSchemaVersion));
   }
+  if (version >= 1) {
+    if (const std::string table = missing_table(db); !table.empty()) {
+      throw DbError("\"" + shown + "\" is an SQLite database with user_version " +
+                    std::to_string(version) + " but no table " + table +
+                    ": not a campaign database (left unchanged)");
+    }
+  }
   if (read_only) {
-    if (version < 1) throw DbError("\"" + path + "\" is not a campaign database");
+    if (version < 1) throw DbError("\"" + shown + "\" is not a campaign database");
     return out;
   }
   if (version == 0) {
     if (scalar(db, "SELECT count(*) FROM sqlite_schema") > 0) {
-      throw DbError("\"" + path + "\" is an SQLite database but not a campaign database");
+      throw DbError("\"" + shown + "\" is an SQLite database but not a campaign database");
     }
+  } else if (const std::string problem = damage(db); !problem.empty()) {
+    // Writing into a damaged file spreads the damage and strands jobs as running.
+    throw DbError("the database \"" + shown +
+                  "\" is damaged (PRAGMA quick_check: " + echoed(problem) +
+                  "); it was left unchanged: restore it from a copy, or salvage it with "
+                  "sqlite3's .recover");
   }
   {
     Statement wal(db, "PRAGMA journal_mode = WAL");
     if (!wal.step() || wal.column_text(0) != "wal") {
-      throw DbError("cannot switch \"" + path + "\" to WAL mode");
+      throw DbError("cannot switch \"" + shown + "\" to WAL mode");
     }
   }  // finalised: no statement may be in progress at COMMIT
   // In WAL mode NORMAL loses no committed transaction when a process crashes, only the
@@ -213,12 +274,8 @@ CampaignDb CampaignDb::open(const std::string& path, bool read_only) {
   if (version > 0 && version < kSchemaVersion) {
     Transaction t(out);
     // Read again inside the transaction: another process may have just upgraded it.
-    const long long now = scalar(db, "PRAGMA user_version");
-    if (now == 1) out.exec("ALTER TABLE jobs ADD COLUMN slurm_job TEXT");  // Slurm job ids
-    // Results columns that came later: the blocking statistics and the steady-state
-    // check (3), the layer structure (4).
-    if (now < kSchemaVersion) {
-      add_missing_results_columns(out);
+    if (scalar(db, "PRAGMA user_version") < kSchemaVersion) {
+      add_missing_columns(out);
       if (scalar(db, "SELECT count(*) FROM sqlite_schema WHERE name = 'results_by_params'")) {
         refresh_results_view(db);  // they list the results columns
       }
@@ -242,7 +299,7 @@ void CampaignDb::exec(const char* sql) {
   if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
     std::string text = message ? message : sqlite3_errmsg(db_);
     sqlite3_free(message);
-    throw DbError(std::string("SQL error: ") + text);
+    throw DbError(std::string("SQL error: ") + text, sqlite3_extended_errcode(db_));
   }
 }
 

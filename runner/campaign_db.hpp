@@ -21,10 +21,17 @@ constexpr int kSchemaVersion = 4;
 // The code version compiled into this binary (git describe at configure time).
 const char* code_version();
 
-// A database problem (cannot open, not a campaign database, SQL error).
+// A database problem (cannot open, not a campaign database, SQL error), with SQLite's
+// result code when it came from SQLite.
 class DbError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit DbError(const std::string& what, int sqlite_code = 0)
+      : std::runtime_error(what), sqlite_code_(sqlite_code) {}
+  // The database's file system (or quota) is full: SQLITE_FULL.
+  bool disk_full() const;
+
+ private:
+  int sqlite_code_;
 };
 
 // A prepared statement; binds by position (1-based), steps, reads columns.

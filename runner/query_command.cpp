@@ -5,6 +5,8 @@
 #include <iostream>
 #include <memory>
 
+#include "gransweep/errors.hpp"
+#include "gransweep/message_text.hpp"
 #include "query.hpp"
 
 namespace {
@@ -43,6 +45,9 @@ int run(const QueryArgs& args) {
     return std::cout ? 0 : 1;
   } catch (const QueryError& e) {
     std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const gransweep::InvalidInput& e) {  // e.g. no database at --db
+    std::cerr << "error: " << gransweep::echoed(e.what(), gransweep::kMaxErrorLineChars) << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
