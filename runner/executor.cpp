@@ -28,6 +28,8 @@
 #include <vector>
 
 #include "campaign_db.hpp"
+#include "disk_reserve.hpp"
+#include "gransweep/message_text.hpp"
 #include "gransweep/summary.hpp"
 #include "ingest.hpp"
 #include "job_queue.hpp"
@@ -117,15 +119,26 @@ struct Worker {
 
 class Runner {
  public:
-  Runner(const RunOptions& o, std::string dem_run, CampaignDb& db)
-      : o_(o), dem_run_(std::move(dem_run)), db_(db), host_(host_name()) {
+  Runner(const RunOptions& o, std::string dem_run, CampaignDb& db, DiskReserve& reserve)
+      : o_(o), dem_run_(std::move(dem_run)), db_(db), reserve_(reserve), host_(host_name()) {
     workers_ = o.workers > 0 ? o.workers : core_count();
     threads_ = std::max(1, core_count() / workers_);
     runs_root_ = fs::absolute(fs::path(o.db_path + ".runs")).lexically_normal();
     tty_ = ::isatty(STDERR_FILENO) != 0;
   }
 
+  // The loop, stopped cleanly if the database's file system fills up (see disk_reserve.hpp).
   int run() {
+    try {
+      return run_jobs();
+    } catch (const DbError& e) {
+      if (!e.disk_full()) throw;
+      return stop_on_full_disk(e);
+    }
+  }
+
+ private:
+  int run_jobs() {
     recover();
     grow_precision_points(db_, o_.campaign);  // what a killed runner may not have added
     start_ = Clock::now();
@@ -174,7 +187,53 @@ class Runner {
     return 0;
   }
 
- private:
+  // Stops every worker without writing their outcome (the database takes no writes), then
+  // frees the reserve and puts this host's running jobs back to pending in that space.
+  int stop_on_full_disk(const DbError& e) {
+    for (auto& [pid, w] : live_) ::kill(pid, SIGTERM);
+    const auto deadline = Clock::now() + std::chrono::seconds(10);
+    while (!live_.empty()) {
+      int status = 0;
+      const pid_t pid = ::waitpid(-1, &status, Clock::now() < deadline ? WNOHANG : 0);
+      if (pid < 0 && errno == EINTR) continue;
+      if (pid < 0) break;
+      if (pid == 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        if (Clock::now() >= deadline) {
+          for (auto& [p, w] : live_) ::kill(p, SIGKILL);
+        }
+        continue;
+      }
+      if (auto it = live_.find(pid); it != live_.end()) {
+        remove_partial_files(it->second.run_dir);
+        live_.erase(it);
+      }
+    }
+    reserve_.release();
+    std::string requeued;
+    try {
+      Transaction t(db_);
+      Statement u(db_.handle(),
+                  "UPDATE jobs SET state = 'pending', attempts = max(attempts - 1, 0), pid = NULL "
+                  "WHERE state = 'running' AND slurm_job IS NULL AND host = ?");
+      u.bind(1, host_);
+      u.run();
+      const int n = sqlite3_changes(db_.handle());
+      t.commit();
+      requeued = std::to_string(n) + " running job" + (n == 1 ? " is" : "s are") + " pending again";
+    } catch (const DbError&) {
+      requeued =
+          "its running jobs could not be put back now (the next dem-sweep run on this host does "
+          "it)";
+    }
+    progress(true);
+    std::cerr << "dem-sweep: error: " << describe_file_system(o_.db_path)
+              << ", which holds the database " << echoed(o_.db_path) << ", is full ("
+              << echoed(e.what()) << "): the runner stopped; " << requeued
+              << ". Free space there and run again.\n";
+    return kExitDiskFull;
+  }
+
   // Jobs left 'running' by a runner that died: kill their orphan workers, if any, and
   // put them back to pending (undoing the claim).
   void recover() {
@@ -488,6 +547,7 @@ class Runner {
   const RunOptions& o_;
   std::string dem_run_;
   CampaignDb& db_;
+  DiskReserve& reserve_;
   std::string host_;
   std::size_t claimed_ = 0;  // by the latest claim
   int workers_ = 1, threads_ = 1;
@@ -582,6 +642,19 @@ int run_local(const RunOptions& options) {
   const std::string dem_run = find_dem_run(options.dem_run);
   RunnerLock lock;
   int code = 0;
+  // The reserve comes first: on a file system already full, nothing is opened or written.
+  DiskReserve reserve;
+  std::error_code ec;
+  if (fs::exists(options.db_path, ec)) {
+    try {
+      reserve.hold_beside(options.db_path);
+    } catch (const DiskFull& e) {
+      std::cerr << "dem-sweep: error: " << e.what() << ", which holds the database "
+                << echoed(options.db_path) << ": nothing was started. Free space there and "
+                << "run again.\n";
+      return kExitDiskFull;
+    }
+  }
   std::optional<CampaignDb> db = open_for_runner(options, lock, &code);
   if (!db) return code;
   on_stop_signals();
@@ -589,7 +662,7 @@ int run_local(const RunOptions& options) {
   sigemptyset(&child);
   sigaddset(&child, SIGCHLD);
   ::sigprocmask(SIG_BLOCK, &child, nullptr);
-  Runner runner(options, dem_run, *db);
+  Runner runner(options, dem_run, *db, reserve);
   return runner.run();
 }
 
