@@ -8,6 +8,7 @@
 
 #include "campaign_db.hpp"
 #include "executor.hpp"
+#include "gransweep/message_text.hpp"
 #include "runner_lock.hpp"
 #include "slurm_executor.hpp"
 
@@ -29,7 +30,7 @@ int guarded(F&& body) {
   try {
     return body();
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "error: " << gransweep::echoed(e.what(), gransweep::kMaxErrorLineChars) << "\n";
     return 1;
   }
 }

@@ -6,10 +6,12 @@
 //                   [--format table|csv|json]      (runner/query_command.hpp)
 //   dem-sweep run|retry|cancel --db FILE ...        (runner/executor_command.hpp)
 //
-// Exit codes: 0 done, 2 invalid input (the spec, the options), 1 anything else (e.g. a
-// database error). An invalid spec prints one line per error, each naming the JSON
-// pointer of the spec field at fault, and leaves the database untouched (not even
-// created).
+// Exit codes: 0 done, 2 invalid input (the spec, the options, a missing database), 1
+// anything else (e.g. a damaged, foreign or read-only database); run adds 75 (the
+// database's file system is full) and 130 (stopped by a signal). An invalid spec prints
+// one line per error, each naming the JSON pointer of the spec field at fault, and
+// leaves the database untouched (not even created). Everything printed from an input
+// or the database is bounded and printable (gransweep/message_text.hpp).
 #include <sys/stat.h>
 
 #include <CLI/CLI.hpp>
@@ -22,6 +24,7 @@
 #include "campaign_db.hpp"
 #include "executor_command.hpp"
 #include "gransweep/errors.hpp"
+#include "gransweep/message_text.hpp"
 #include "precision.hpp"
 #include "query_command.hpp"
 #include "results_view.hpp"
@@ -78,8 +81,8 @@ int submit(const std::string& spec_path, const std::string& db_path, bool rerun_
 }
 
 // The line of a job's error that says why it failed: the last "error:", "numerical
-// failure:" or "killed by" line of the worker's log tail, else its first line. Control
-// characters are shown as '?' (the log is the worker's output, not trusted text).
+// failure:" or "killed by" line of the worker's log tail, else its first line, as
+// printable text (the log is the worker's output, not trusted text).
 std::string headline(const std::string& error) {
   // "specimen job H failed" and, on the next lines, that job's own error.
   if (error.rfind("specimen job ", 0) == 0 && error.find('\n') != std::string::npos) {
@@ -97,11 +100,7 @@ std::string headline(const std::string& error) {
     }
     start = end + 1;
   }
-  std::string out = pick.empty() ? first : pick;
-  for (char& c : out) {
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-  }
-  return out;
+  return gransweep::echoed(pick.empty() ? first : pick, gransweep::kMaxErrorLineChars);
 }
 
 // "Slurm: 3 RUNNING, 5 PENDING" for the jobs in Slurm's hands, as squeue says now.
@@ -120,7 +119,7 @@ void print_slurm_states(CampaignDb& db) {
   std::cout << "Slurm: " << ids.size() << " tasks:";
   bool first = true;
   for (const auto& [state, n] : counts) {
-    std::cout << (first ? " " : ", ") << n << " " << state;
+    std::cout << (first ? " " : ", ") << n << " " << gransweep::echoed(state);
     first = false;
   }
   std::cout << "\n";
@@ -144,8 +143,9 @@ int status(const std::string& db_path) {
   print_slurm_states(db);
   if (campaigns.empty()) std::cout << "no campaigns\n";
   for (const CampaignStatus& s : campaigns) {
-    std::cout << "campaign " << s.id << " \"" << s.name << "\" (" << s.created << "): " << s.jobs
-              << " jobs: ";
+    // The name is the spec's: a string with ESC or CR in it must not drive the terminal.
+    std::cout << "campaign " << s.id << " \"" << gransweep::echoed(s.name) << "\" ("
+              << gransweep::echoed(s.created) << "): " << s.jobs << " jobs: ";
     bool first = true;
     for (const char* state : {"pending", "running", "done", "failed", "cancelled"}) {
       std::cout << (first ? "" : ", ") << s.by_state.at(state) << " " << state;
@@ -155,7 +155,7 @@ int status(const std::string& db_path) {
     if (const auto target = campaign_precision(db, s.id)) print_precision(db, s.id, *target);
     for (const FailedJob& f : s.failed) {
       const std::string line = headline(f.error);
-      std::cout << "  failed " << f.hash.substr(0, 12) << ": "
+      std::cout << "  failed " << gransweep::echoed(f.hash.substr(0, 12)) << ": "
                 << (f.has_exit_code ? "exit " + std::to_string(f.exit_code) : "no exit code")
                 << (line.empty() ? "" : ": " + line) << "\n";
     }
@@ -164,7 +164,8 @@ int status(const std::string& db_path) {
                 << " done jobs start their steady window before the steady state their run "
                    "detects (steady_from_detected); their window means include transient:\n";
       for (const JobWarning& w : s.window_warnings) {
-        std::cout << "    " << w.hash.substr(0, 12) << ": " << headline(w.text) << "\n";
+        std::cout << "    " << gransweep::echoed(w.hash.substr(0, 12)) << ": " << headline(w.text)
+                  << "\n";
       }
       if (s.window_warned > s.window_warnings.size()) {
         std::cout << "    ... and " << s.window_warned - s.window_warnings.size() << " more\n";
@@ -219,13 +220,13 @@ int main(int argc, char** argv) {
     if (*submit_cmd) return submit(spec_path, db_path, rerun_stale);
     if (*status_cmd) return status(db_path);
   } catch (const gransweep::InvalidInput& e) {
-    for (const auto& line : e.errors()) std::cerr << "error: " << line << "\n";
+    // Each value in a line is bounded where it is echoed; the whole line is bounded here.
+    for (const auto& line : e.errors()) {
+      std::cerr << "error: " << gransweep::echoed(line, gransweep::kMaxErrorLineChars) << "\n";
+    }
     return 2;
-  } catch (const DbError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+  } catch (const std::exception& e) {  // DbError and anything else
+    std::cerr << "error: " << gransweep::echoed(e.what(), gransweep::kMaxErrorLineChars) << "\n";
     return 1;
   }
   return 1;
