@@ -83,6 +83,8 @@ void ingest_summary(CampaignDb& db, const std::string& job_hash, const std::stri
     cols += (cols.empty() ? "" : ", ") + sql_identifier(c);  // names from the file's schema
     marks += marks.empty() ? "?" : ", ?";
   }
+  // The job's scene from the database (strictly parsed by run_scene when the job was
+  // planned); only specimen.seed is read, and nothing here recurses into it.
   nlohmann::json scene = nlohmann::json::parse(scene_json, nullptr, /*allow_exceptions=*/false);
   const nlohmann::json* seed = nullptr;
   if (scene.is_object() && scene.contains("specimen") && scene["specimen"].is_object() &&

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gransweep/json_input.hpp"
 #include "point_view.hpp"
 #include "results_view.hpp"
 #include "sweep_spec.hpp"
@@ -35,7 +36,7 @@ std::vector<PrecisionCampaign> precision_campaigns(CampaignDb& db, long long onl
   std::vector<PrecisionCampaign> out;
   while (s.step()) {
     PrecisionCampaign c{s.column_int(0), s.column_text(1), s.column_text(2), s.column_text(3), {}};
-    c.target = *precision_target(Json::parse(c.spec_text));
+    c.target = *precision_target(parse_json_input(c.spec_text));
     out.push_back(std::move(c));
   }
   return out;
@@ -53,7 +54,7 @@ std::vector<SweepJob> next_repeats(CampaignDb& db, long long campaign, const Poi
                   .c_str());
   s.bind(1, campaign).bind(2, p.key);
   if (!s.step() || s.column_null(1)) return {};
-  const Json scene = Json::parse(s.column_text(0));
+  const Json scene = parse_json_input(s.column_text(0));  // copied below: bounded depth
   const auto highest = static_cast<std::uint64_t>(s.column_int(1));
   std::vector<SweepJob> jobs;
   for (long long i = 1; i <= count; ++i) {
@@ -115,7 +116,7 @@ std::vector<PointProgress> precision_progress(CampaignDb& db, long long campaign
     while (s.step()) {
       PointProgress p;
       p.key = s.column_text(0);
-      p.point = Json::parse(p.key);
+      p.point = parse_json_input(p.key);  // dumped by status: bounded depth
       p.jobs = s.column_int(1);
       p.unfinished = s.column_int(2);
       p.cancelled = s.column_int(3);
