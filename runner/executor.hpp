@@ -47,7 +47,8 @@ std::string find_dem_run(const std::string& explicit_path);
 // Runs the loop. Returns the exit code of dem-sweep run: 0 when nothing is left (pending
 // or running; failed jobs are reported but do not change it), 130 when stopped by SIGINT
 // or SIGTERM, 1 when another runner holds the database (or another error), 2 for an
-// unknown campaign.
+// unknown campaign, kExitDiskFull (75) when the database's file system is full (the
+// running jobs are pending again; disk_reserve.hpp).
 int run_local(const RunOptions& options);
 
 // What both executors start with: the database exists, this process holds its runner
