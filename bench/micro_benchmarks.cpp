@@ -7,6 +7,9 @@
 //                            effects at all: an effect that is off must cost nothing.
 //   NeighborRebuild          rebuilding the pair list of a dense random packing
 //   StepWithoutContacts      one step of a dilute gas: integration and rebuild checks
+//   JsonParse/<parser>       a free scene of N particles parsed by nlohmann::json::parse
+//                            and by parse_json_input (the strict input parser): what its
+//                            checks cost (bytes/s)
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -14,6 +17,7 @@
 #include <vector>
 
 #include "gransweep/contact_law.hpp"
+#include "gransweep/json_input.hpp"
 #include "gransweep/neighbor_list.hpp"
 #include "gransweep/system.hpp"
 
@@ -180,6 +184,31 @@ void StepWithoutContacts(benchmark::State& state) {
 }
 
 using Paper = Effects<true, true, true, true>;
+// The text of a free scene of n particles at random places.
+std::string free_scene_text(std::size_t n) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 0.1);
+  nlohmann::json particles = nlohmann::json::array();
+  for (std::size_t i = 0; i < n; ++i) {
+    particles.push_back({{"x", {u(rng), u(rng), u(rng)}},
+                         {"v", {0.0, 0.0, 0.0}},
+                         {"w", {0.0, 0.0, 0.0}},
+                         {"r", 1e-4}});
+  }
+  return nlohmann::json{{"kind", "free"}, {"particles", std::move(particles)}}.dump();
+}
+
+template <bool kStrict>
+void JsonParse(benchmark::State& state) {
+  const std::string text = free_scene_text(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    nlohmann::json doc = kStrict ? parse_json_input(text) : nlohmann::json::parse(text);
+    benchmark::DoNotOptimize(doc);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(text.size()));
+}
+
 BENCHMARK(ContactLawBench<Paper>)->Name("ContactLaw/paper(rolling,twisting,damping,ledger)");
 BENCHMARK(ContactLawBench<Effects<false, true, true, true>>)->Name("ContactLaw/no_rolling");
 BENCHMARK(ContactLawBench<Effects<true, false, true, true>>)->Name("ContactLaw/no_twisting");
@@ -190,6 +219,8 @@ BENCHMARK(ContactLawBench<Effects<false, false, false, false>>)
 BENCHMARK(ReferenceLaw)->Name("ContactLaw/reference_never_had_effects");
 BENCHMARK(NeighborRebuild)->Arg(17500)->Unit(benchmark::kMillisecond);
 BENCHMARK(StepWithoutContacts)->Arg(17500)->Unit(benchmark::kMicrosecond);
+BENCHMARK(JsonParse<false>)->Name("JsonParse/nlohmann")->Arg(200000)->Unit(benchmark::kMillisecond);
+BENCHMARK(JsonParse<true>)->Name("JsonParse/strict")->Arg(200000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace gransweep

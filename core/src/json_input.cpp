@@ -41,55 +41,76 @@ struct Frame {
   }
 };
 
-class StrictChecks {
+// nlohmann's DOM builder behind the checks. Not the parse callback: its parser rescans
+// the whole parent after every object (quadratic: 20 s instead of 0.5 s for a scene of
+// 200,000 particles).
+class StrictSax {
  public:
-  explicit StrictChecks(const std::string& at) : at_(at) {}
+  StrictSax(Json& result, const std::string& at) : dom_(result), at_(at) {}
 
-  bool operator()(int /*depth*/, Json::parse_event_t event, Json& parsed) {
-    switch (event) {
-      case Json::parse_event_t::object_start:
-      case Json::parse_event_t::array_start: {
-        Frame f;
-        f.array = event == Json::parse_event_t::array_start;
-        f.token = child_token();
-        stack_.push_back(std::move(f));
-        if (stack_.size() > static_cast<std::size_t>(kMaxJsonDepth)) {
-          refuse(pointer(), "nested deeper than " + std::to_string(kMaxJsonDepth) +
-                                " arrays and objects (the limit for every input)");
-        }
-        break;
-      }
-      case Json::parse_event_t::object_end:
-      case Json::parse_event_t::array_end:
-        stack_.pop_back();
-        break;
-      case Json::parse_event_t::key: {
-        Frame& top = stack_.back();
-        top.key = parsed.get_ref<const std::string&>();
-        if (top.key.find('\0') != std::string::npos) {
-          refuse(pointer() + "/" + pointer_token(top.key),
-                 "a key holding a NUL character (\\u0000)");
-        }
-        if (top.seen(top.key)) {
-          refuse(pointer() + "/" + pointer_token(top.key),
-                 "the key \"" + top.key + "\" appears twice in one object (keys must differ)");
-        }
-        break;
-      }
-      case Json::parse_event_t::value: {
-        const std::string token = child_token();
-        if (parsed.is_string() &&
-            parsed.get_ref<const std::string&>().find('\0') != std::string::npos) {
-          refuse(pointer() + (stack_.empty() ? "" : "/" + token),
-                 "a string holding a NUL character (\\u0000)");
-        }
-        break;
-      }
+  bool null() { return value() && dom_.null(); }
+  bool boolean(bool v) { return value() && dom_.boolean(v); }
+  bool number_integer(Json::number_integer_t v) { return value() && dom_.number_integer(v); }
+  bool number_unsigned(Json::number_unsigned_t v) { return value() && dom_.number_unsigned(v); }
+  bool number_float(Json::number_float_t v, const Json::string_t& s) {
+    return value() && dom_.number_float(v, s);
+  }
+  bool string(Json::string_t& v) {
+    const std::string token = child_token();
+    if (v.find('\0') != std::string::npos) {
+      refuse(pointer() + (stack_.empty() ? "" : "/" + token),
+             "a string holding a NUL character (\\u0000)");
+    }
+    return dom_.string(v);
+  }
+  bool binary(Json::binary_t& v) { return value() && dom_.binary(v); }
+  bool start_object(std::size_t n) { return open(false) && dom_.start_object(n); }
+  bool start_array(std::size_t n) { return open(true) && dom_.start_array(n); }
+  bool end_object() {
+    stack_.pop_back();
+    return dom_.end_object();
+  }
+  bool end_array() {
+    stack_.pop_back();
+    return dom_.end_array();
+  }
+  bool key(Json::string_t& k) {
+    Frame& top = stack_.back();
+    top.key = k;
+    if (k.find('\0') != std::string::npos) {
+      refuse(pointer() + "/" + pointer_token(k), "a key holding a NUL character (\\u0000)");
+    }
+    if (top.seen(k)) {
+      refuse(pointer() + "/" + pointer_token(k),
+             "the key \"" + k + "\" appears twice in one object (keys must differ)");
+    }
+    return dom_.key(k);
+  }
+  // A template, as the parser calls it: the exception keeps its type (parse_error,
+  // out_of_range) when the DOM builder throws it, as Json::parse does.
+  template <class Exception>
+  bool parse_error(std::size_t position, const std::string& token, const Exception& e) {
+    return dom_.parse_error(position, token, e);
+  }
+
+ private:
+  bool value() {
+    child_token();
+    return true;
+  }
+
+  bool open(bool array) {
+    Frame f;
+    f.array = array;
+    f.token = child_token();
+    stack_.push_back(std::move(f));
+    if (stack_.size() > static_cast<std::size_t>(kMaxJsonDepth)) {
+      refuse(pointer(), "nested deeper than " + std::to_string(kMaxJsonDepth) +
+                            " arrays and objects (the limit for every input)");
     }
     return true;
   }
 
- private:
   // The reference token of the value that starts now, inside the open container.
   std::string child_token() {
     if (stack_.empty()) return {};
@@ -109,6 +130,7 @@ class StrictChecks {
     throw InvalidInput({at_ + echoed(where) + ": " + echoed(problem)});
   }
 
+  nlohmann::detail::json_sax_dom_parser<Json> dom_;
   std::string at_;
   std::vector<Frame> stack_;
 };
@@ -116,7 +138,10 @@ class StrictChecks {
 }  // namespace
 
 Json parse_json_input(const std::string& text, const std::string& at) {
-  return Json::parse(text, StrictChecks(at));
+  Json result;
+  StrictSax sax(result, at);
+  Json::sax_parse(text, &sax);
+  return result;
 }
 
 }  // namespace gransweep

@@ -4,7 +4,7 @@
 //     exhaust the stack of every recursive step after parsing: copy, dump, compare),
 //   - a key that appears twice in one object (nlohmann keeps the last silently),
 //   - a NUL character in a key or string (it would cut a path or a name short).
-// The checks run in the parser's callback, which does not recurse, so any text is
+// The checks run on the parser's SAX events, which do not recurse, so any text is
 // refused in time and memory linear in its length.
 #pragma once
 
