@@ -68,7 +68,7 @@ TEST(HostileScenes, NonRegularSceneFilesAreRefusedWithoutBlocking) {
       EXPECT_EQ(e.errors().front().rfind("/: cannot read scene file", 0), 0u);
     }
   }
-  EXPECT_THROW(read_regular_file("/dev/zero", 1 << 20), InputFileError);
+  EXPECT_THROW(read_regular_file("/dev/zero", {1 << 20}), InputFileError);
 }
 
 // Class 3: energies beyond double precision, from the particle's own speed or spin or from

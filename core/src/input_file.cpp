@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -27,42 +28,55 @@ std::string kind_of(mode_t mode) {
   return "not a regular file";
 }
 
-// O_NONBLOCK: opening a FIFO with no writer would otherwise wait forever.
-Fd open_regular(const std::string& path, std::uintmax_t max_bytes) {
+struct Opened {
+  Fd f;
+  std::uintmax_t size;
+};
+
+Opened open_regular(const std::string& path, const InputFileRules& rules) {
   if (path.find('\0') != std::string::npos) throw InputFileError("the path holds a NUL byte");
-  Fd f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
-  if (f.fd < 0) throw InputFileError(std::strerror(errno));
-  struct stat st {};
-  if (::fstat(f.fd, &st) != 0) throw InputFileError(std::strerror(errno));
-  if (!S_ISREG(st.st_mode)) throw InputFileError("it is " + kind_of(st.st_mode));
-  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
-    throw InputFileError(std::to_string(st.st_size) + " bytes, more than the limit of " +
-                         std::to_string(max_bytes));
+  const int flags = O_RDONLY | O_NONBLOCK | O_CLOEXEC | (rules.follow_symlinks ? 0 : O_NOFOLLOW);
+  Opened o{Fd{::open(path.c_str(), flags)}, 0};
+  if (o.f.fd < 0) {
+    const int e = errno;
+    throw InputFileError(e == ELOOP && !rules.follow_symlinks
+                             ? "it is a symlink, which is not followed here"
+                             : std::string(std::strerror(e)));
   }
-  return f;
+  struct stat st {};
+  if (::fstat(o.f.fd, &st) != 0) throw InputFileError(std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) throw InputFileError("it is " + kind_of(st.st_mode));
+  o.size = static_cast<std::uintmax_t>(st.st_size);
+  if (o.size > rules.max_bytes && !rules.tail_if_larger) {
+    throw InputFileError(std::to_string(o.size) + " bytes, more than the limit of " +
+                         std::to_string(rules.max_bytes));
+  }
+  return o;
 }
 
 }  // namespace
 
-void require_regular_file(const std::string& path, std::uintmax_t max_bytes) {
-  open_regular(path, max_bytes);
+void require_regular_file(const std::string& path, const InputFileRules& rules) {
+  open_regular(path, rules);
 }
 
-std::string read_regular_file(const std::string& path, std::uintmax_t max_bytes) {
-  const Fd f = open_regular(path, max_bytes);
-  std::string text;
-  char buffer[1 << 16];
-  for (;;) {
-    const ssize_t got = ::read(f.fd, buffer, sizeof buffer);
-    if (got < 0 && errno == EINTR) continue;
-    if (got < 0) throw InputFileError(std::strerror(errno));
-    if (got == 0) return text;
-    text.append(buffer, static_cast<std::size_t>(got));
-    if (text.size() > max_bytes) {
-      throw InputFileError("it grew past the limit of " + std::to_string(max_bytes) +
-                           " bytes while being read");
-    }
+std::string read_regular_file(const std::string& path, const InputFileRules& rules) {
+  const Opened o = open_regular(path, rules);
+  // What fstat saw, or its tail; a file that grows meanwhile is read only that far.
+  const std::uintmax_t want = std::min(o.size, rules.max_bytes);
+  const auto from = static_cast<off_t>(o.size - want);
+  std::string text(static_cast<std::size_t>(want), '\0');
+  std::size_t got = 0;
+  while (got < text.size()) {
+    const ssize_t n =
+        ::pread(o.f.fd, text.data() + got, text.size() - got, from + static_cast<off_t>(got));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw InputFileError(std::strerror(errno));
+    if (n == 0) break;  // it shrank meanwhile
+    got += static_cast<std::size_t>(n);
   }
+  text.resize(got);
+  return text;
 }
 
 }  // namespace gransweep

@@ -97,7 +97,7 @@ double held_energy(const EnergyLedger& l) {
 // /specimen/file (exit 2, not retried), not a transient failure.
 Specimen read_specimen_input(const std::string& path) {
   try {
-    require_regular_file(path, kMaxSpecimenFileBytes);
+    require_regular_file(path, {kMaxSpecimenFileBytes});
     return read_specimen(path);
   } catch (const std::exception& e) {
     throw InvalidInput({"/specimen/file: cannot read \"" + path + "\" as a specimen: " + e.what()});

@@ -277,7 +277,7 @@ TEST(DemSweepSubmit, BadSpecsExit2NamingTheFieldAndLeaveTheDbUnchanged) {
                                quoted((dir / "never.db").string()),
                            dir.path());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("cannot open sweep spec file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cannot read sweep spec file"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "never.db"));
 }
 

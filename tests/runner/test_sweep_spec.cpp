@@ -250,7 +250,7 @@ TEST(SweepErrors, BaseFileRelativeToTheSpec) {
     load_sweep_file((dir / "missing.json").string());
     ADD_FAILURE() << "missing base accepted";
   } catch (const InvalidInput& e) {
-    EXPECT_TRUE(any_starts_with(e.errors(), "/base: cannot open base scene file")) << e.what();
+    EXPECT_TRUE(any_starts_with(e.errors(), "/base: cannot read base scene file")) << e.what();
   }
 }
 
