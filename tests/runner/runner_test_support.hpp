@@ -18,6 +18,9 @@
 
 namespace runner_test {
 
+// The smallest shear base of the dem-sweep tests: the default scene at 525 spheres.
+inline const char* const kSmallShearBase = R"({"kind":"simple_shear","specimen":{"scale":0.03}})";
+
 namespace fs = std::filesystem;
 
 // A fresh directory per test, removed afterwards.

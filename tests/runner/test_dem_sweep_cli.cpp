@@ -18,7 +18,7 @@ using runner_test::ScratchDir;
 using runner_test::write_file;
 namespace fs = std::filesystem;
 
-const char* const kBase = R"({"kind":"simple_shear","specimen":{"scale":0.03}})";
+const char* const kBase = runner_test::kSmallShearBase;
 
 std::string spec(const std::string& name, const std::string& rest) {
   return std::string(R"({"name":")") + name + R"(","base":)" + kBase + rest + "}";

@@ -19,7 +19,7 @@ using runner_test::ScratchDir;
 using runner_test::write_file;
 namespace fs = std::filesystem;
 
-const char* const kBase = R"({"kind":"simple_shear","specimen":{"scale":0.03}})";
+const char* const kBase = runner_test::kSmallShearBase;
 
 std::string deep_array(int levels) {
   return std::string(static_cast<std::size_t>(levels), '[') + "1" +
