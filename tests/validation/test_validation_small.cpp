@@ -6,8 +6,9 @@
 //   paper: the paper's base case (quick.json) over the paper's 25 % strain.
 // They assert what the full campaigns showed, with this size's noise: no dilatancy of
 // frictionless spheres in steady flow (Peyneau & Roux 2008), mu rising with I where the
-// servo holds sigma_n, and the paper's accounting (eq. 20, no stored term) closing
-// against the boundary work where ours without the stored term does not.
+// servo holds sigma_n, the paper's accounting (eq. 20, no stored term) closing against
+// the boundary work where ours without the stored term does not, and its eqs. 20-22 read
+// literally not closing.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -114,6 +115,30 @@ TEST_F(ValidationSmall, PaperAccountingClosesByCompensation) {
               (ours + damped) / w_in);
   EXPECT_LT(std::abs(paper / w_in - 1), 0.1);
   EXPECT_LT(std::abs(paper / w_in - 1), std::abs((ours + damped) / w_in - 1));
+}
+
+// The paper's eqs. 20-22 read literally (docs/validation.md, section 3): eq. 21 books f_limit
+// times the increment of steps that start at the Coulomb limit and only the elastic area
+// of a step that reaches it, so it counts less than the slip dissipation (0.55-0.62 of it
+// over mu_p 0.1-0.8 in the campaigns); eq. 22 is the whole rolling and twisting spring
+// work. With both the literal sum no longer closes against the boundary work.
+TEST_F(ValidationSmall, LiteralEqs20To22UndercountTheSlipAndDoNotClose) {
+  const nlohmann::json& e = runs_.at("paper")["energy"];
+  const double slip = e["dissipated"]["tangential"].get<double>();
+  const double eq21 = e["tangential_limit_work"].get<double>();
+  std::printf("eq. 21 / our tangential dissipation %.3f\n", eq21 / slip);
+  EXPECT_GT(eq21 / slip, 0.4);
+  EXPECT_LT(eq21 / slip, 0.8);
+  const double literal =
+      e["normal_loading_work"].get<double>() + eq21 + e["contact_work"]["rolling"].get<double>() +
+      e["contact_work"]["twisting"].get<double>() + e["damped"]["normal"].get<double>() +
+      e["damped"]["tangential"].get<double>();
+  const double w_in = e["work_in"].get<double>();
+  std::printf("eqs. 20-22 / W_in %.3f\n", literal / w_in);
+  EXPECT_LT(literal / w_in, 0.95);
+  const nlohmann::json& split = runs_.at("paper")["energy_fraction_eq20_22"];
+  EXPECT_GT(split["normal"].get<double>(),
+            runs_.at("paper")["energy_fraction"]["normal"].get<double>());
 }
 
 }  // namespace gransweep::testing
