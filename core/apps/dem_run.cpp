@@ -19,6 +19,9 @@
 
 #include "gransweep/errors.hpp"
 #include "gransweep/free_run.hpp"
+#include "gransweep/input_file.hpp"
+#include "gransweep/json_input.hpp"
+#include "gransweep/run_limits.hpp"
 #include "gransweep/scene.hpp"
 #include "gransweep/shear_run.hpp"
 #include "gransweep/summary.hpp"
@@ -139,8 +142,8 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     if (!resume) {  // the scene as run, for --resume, with its specimen path resolved
-      std::ifstream in(scene_path);
-      nlohmann::json copy = nlohmann::json::parse(in);
+      nlohmann::json copy = gransweep::parse_json_input(
+          gransweep::read_regular_file(scene_path, {gransweep::kMaxSceneFileBytes}));
       if (!scene.specimen.file.empty()) copy["specimen"]["file"] = scene.specimen.file;
       gransweep::write_file_atomically(out_dir + "/scene.json", copy.dump(2) + "\n");
     }

@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "gransweep/json_input.hpp"
 #include "gransweep/run_limits.hpp"
 #include "gransweep/summary.hpp"  // write_file_atomically, for the .xmf text
 
@@ -651,7 +652,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     Checkpoint c;
     if (!root.nameExists("system")) throw std::runtime_error("group /system: missing");
     c.state = read_system_state(root.openGroup("system"));
-    c.meta = json::parse(read_string_dataset(root, "meta"));
+    c.meta = parse_json_input(read_string_dataset(root, "meta"));
     if (!root.nameExists("arrays")) throw std::runtime_error("group /arrays: missing");
     const H5::Group ag = root.openGroup("arrays");
     for (hsize_t k = 0; k < ag.getNumObjs(); ++k) {
@@ -674,7 +675,7 @@ Specimen read_specimen(const std::string& path) {
     check_kind(root, "specimen");
     if (!root.nameExists("system")) throw std::runtime_error("group /system: missing");
     return Specimen{read_system_state(root.openGroup("system")),
-                    json::parse(read_string_dataset(root, "meta"))};
+                    parse_json_input(read_string_dataset(root, "meta"))};
   });
 }
 
