@@ -30,7 +30,7 @@ std::string case_name(const ::testing::TestParamInfo<LawCase>& info) {
          std::to_string(static_cast<int>(info.param.damping));
 }
 
-// Head-on impact of two equal spheres, analytically (DESIGN section 4). Loading is on
+// Head-on impact of two equal spheres, analytically (docs/physics.md, section 1). Loading is on
 // the virgin branch, undamped: overlap D = v0 / w_n. Unloading starts at D with zero
 // speed on the branch of stiffness K_u = E_r K_n, whose force vanishes D / E_r before
 // D. Without damping it gives back f_n^2 / (2 K_u) = KE0 / E_r: e = sqrt(1 / E_r).

@@ -1,4 +1,4 @@
-// The full contact law of DESIGN section 4, composed at compile time from the effects
+// The full contact law of docs/physics.md, section 1, composed at compile time from the effects
 // a scene uses. Rolling, twisting, viscous damping and the per-contact energy ledger are
 // template switches: a scene that leaves one out runs an instantiation in which that
 // code does not exist.

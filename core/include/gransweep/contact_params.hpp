@@ -1,4 +1,4 @@
-// Contact-law parameters of a scene (DESIGN section 4, paper Table 1).
+// Contact-law parameters of a scene (docs/physics.md, section 1, paper Table 1).
 #pragma once
 
 namespace gransweep {

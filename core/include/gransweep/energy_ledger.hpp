@@ -1,4 +1,4 @@
-// The system's energy ledger (DESIGN section 5).
+// The system's energy ledger (docs/physics.md, section 2).
 //
 // Work done on each contact mode is summed step by step (trapezoid rule); the stored
 // energy is the sum of every contact's spring energy now. A mode's dissipation is its

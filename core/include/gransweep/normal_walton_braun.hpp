@@ -1,4 +1,4 @@
-// Walton–Braun hysteretic normal spring (paper eq. 13; DESIGN section 4).
+// Walton–Braun hysteretic normal spring (paper eq. 13; docs/physics.md, section 1).
 //
 //   virgin loading (delta >= delta_max):  f_n = K_n delta,           delta_max := delta
 //   unload / reload (delta < delta_max):  f_n = max(0, K_n delta_max - K_u (delta_max - delta))

@@ -1,4 +1,4 @@
-// Runs a "kind": "simple_shear" scene (DESIGN sections 6-7): prepares (or loads) the
+// Runs a "kind": "simple_shear" scene (docs/physics.md, sections 6-7): prepares (or loads) the
 // consolidated specimen, then drives the top platen in x at the shear velocity, its
 // height servo-controlled to hold sigma_n, bottom platen fixed; x and z periodic.
 // Monotonic to max_strain, or a triangular strain history between +-strain_amplitude.

@@ -1,4 +1,4 @@
-// Simple-shear specimens (DESIGN section 7): a seeded random loose packing of the
+// Simple-shear specimens (docs/physics.md, section 7): a seeded random loose packing of the
 // scene's size fractions, consolidated to the target normal stress, with its bottom-most
 // and top-most layers turned into the rigid platens.
 //

@@ -1,4 +1,4 @@
-// Stable time-step estimate over every spring that acts (DESIGN section 4).
+// Stable time-step estimate over every spring that acts (docs/physics.md, section 1).
 //
 // For each mode the characteristic time sqrt(inertia / stiffness) of the lightest
 // particle on that spring alone:

@@ -13,7 +13,7 @@
 namespace gransweep {
 
 // Particle groups: free particles are integrated; platen particles move rigidly with
-// their platen (DESIGN section 7: bottom-most layer fixed, top-most layer driven).
+// their platen (docs/physics.md, section 7: bottom-most layer fixed, top-most layer driven).
 enum class Group : std::uint8_t { kFree = 0, kBottomPlaten = 1, kTopPlaten = 2 };
 
 struct SystemState {
