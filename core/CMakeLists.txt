@@ -3,6 +3,8 @@
 # .c file), and HDF5_LIBRARIES of the CXX component already holds libhdf5 itself.
 # HDF5_DEFINITIONS is left out on purpose: h5c++ reports -DHDF_NO_NAMESPACE there.
 find_package(HDF5 REQUIRED COMPONENTS CXX)
+# OpenSSL's libcrypto for SHA-256 (src/sha256.cpp).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 add_library(gransweep_core
   src/scene_loader.cpp
@@ -40,6 +42,7 @@ target_compile_definitions(gransweep_core PUBLIC
 # PUBLIC: h5_io.hpp includes <H5Cpp.h>.
 target_include_directories(gransweep_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(gransweep_core PUBLIC ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
+target_link_libraries(gransweep_core PRIVATE OpenSSL::Crypto)
 # Only summary.cpp sees the version, so a new commit recompiles one file, not the kernel.
 set_source_files_properties(src/summary.cpp PROPERTIES COMPILE_DEFINITIONS
   "GRANSWEEP_VERSION=\"${GRANSWEEP_GIT_DESCRIBE}\";GRANSWEEP_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\"")

@@ -1,27 +1,32 @@
-// SHA-256 (FIPS 180-4), for job and spec identities and the checksums of a run's output
-// files. Small and dependency-free.
+// SHA-256, for job and spec identities and the checksums of a run's output files: OpenSSL's
+// libcrypto (EVP), the kept implementation, behind the small interface the code uses.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
+
+struct evp_md_ctx_st;  // OpenSSL's EVP_MD_CTX, kept out of the public headers
 
 namespace gransweep {
 
 class Sha256 {
  public:
   Sha256();
+  ~Sha256();
+  Sha256(Sha256&&) noexcept;
+  Sha256& operator=(Sha256&&) noexcept;
   void update(std::string_view data);
   // The digest; the object must not be updated afterwards.
   std::array<std::uint8_t, 32> finish();
 
  private:
-  void block(const std::uint8_t* p);
-  std::array<std::uint32_t, 8> h_;
-  std::array<std::uint8_t, 64> buffer_{};
-  std::size_t buffered_ = 0;
-  std::uint64_t length_ = 0;  // bytes so far
+  struct Free {
+    void operator()(evp_md_ctx_st* ctx) const;
+  };
+  std::unique_ptr<evp_md_ctx_st, Free> ctx_;
 };
 
 // Lower-case hex of a digest (64 characters).
