@@ -5,17 +5,16 @@
 // re-queues its jobs in that space and exits with kExitDiskFull.
 #pragma once
 
-#include <sysexits.h>
-
 #include <cstdint>
 #include <stdexcept>
 #include <string>
 
+#include "gransweep/exit_codes.hpp"
+
 namespace gransweep::runner {
 
-// dem-sweep run's exit code when the database's file system is full: EX_TEMPFAIL, a
-// failure that goes away once space is freed (the jobs are pending again).
-constexpr int kExitDiskFull = EX_TEMPFAIL;
+// dem-sweep run's exit code when the database's file system is full.
+constexpr int kExitDiskFull = exit_code::kDiskFull;
 
 // Space held back: enough for the transaction that re-queues the running jobs.
 constexpr std::uintmax_t kDiskReserveBytes = 1 << 20;

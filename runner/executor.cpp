@@ -29,6 +29,7 @@
 
 #include "campaign_db.hpp"
 #include "disk_reserve.hpp"
+#include "gransweep/exit_codes.hpp"
 #include "gransweep/message_text.hpp"
 #include "gransweep/summary.hpp"
 #include "ingest.hpp"
@@ -174,7 +175,7 @@ class Runner {
       if (!o_.quiet)
         std::cerr << "dem-sweep: stopped by signal " << g_stop_signal
                   << "; the jobs that were running are pending again\n";
-      return 130;
+      return exit_code::kStoppedBySignal;
     }
     progress(true);
     auto c = counts();

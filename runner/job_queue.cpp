@@ -2,6 +2,7 @@
 
 #include "campaign_db.hpp"
 #include "executor.hpp"
+#include "gransweep/exit_codes.hpp"
 
 namespace gransweep::runner {
 
@@ -89,7 +90,7 @@ long long job_attempts(CampaignDb& db, const std::string& hash) {
 }
 
 std::string state_after_failure(long long code, long long attempts) {
-  const bool deterministic = code == 2 || code == 3;
+  const bool deterministic = exit_code::deterministic_failure(code);
   return !deterministic && attempts < kMaxAttempts ? "pending" : "failed";
 }
 

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "gransweep/errors.hpp"
+#include "gransweep/exit_codes.hpp"
 #include "gransweep/message_text.hpp"
 #include "query.hpp"
 
@@ -45,10 +46,10 @@ int run(const QueryArgs& args) {
     return std::cout ? 0 : 1;
   } catch (const QueryError& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return gransweep::exit_code::kInvalidInput;
   } catch (const gransweep::InvalidInput& e) {  // e.g. no database at --db
     std::cerr << "error: " << gransweep::echoed(e.what(), gransweep::kMaxErrorLineChars) << "\n";
-    return 2;
+    return gransweep::exit_code::kInvalidInput;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

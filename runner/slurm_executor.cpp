@@ -16,6 +16,7 @@
 
 #include "campaign_db.hpp"
 #include "command.hpp"
+#include "gransweep/exit_codes.hpp"
 #include "gransweep/summary.hpp"
 #include "ingest.hpp"
 #include "job_queue.hpp"
@@ -417,7 +418,7 @@ int run_slurm(const RunOptions& options, const SlurmOptions& slurm) {
   if (run_command({"squeue", "--version"}).exit_code != 0) {
     std::cerr << "error: --executor slurm: squeue does not run here (no Slurm client, or "
                  "SLURM_CONF unset?)\n";
-    return 2;
+    return gransweep::exit_code::kInvalidInput;
   }
   RunnerLock lock;
   int code = 0;

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "gransweep/errors.hpp"
+#include "gransweep/exit_codes.hpp"
 #include "gransweep/free_run.hpp"
 #include "gransweep/input_file.hpp"
 #include "gransweep/json_input.hpp"
@@ -28,7 +29,10 @@
 
 namespace {
 
-constexpr int kExitOk = 0, kExitOther = 1, kExitInvalid = 2, kExitNumerical = 3;
+using gransweep::exit_code::kDone, gransweep::exit_code::kOther,
+    gransweep::exit_code::kInvalidInput, gransweep::exit_code::kNumericalFailure;
+constexpr int kExitOk = kDone, kExitOther = kOther, kExitInvalid = kInvalidInput,
+              kExitNumerical = kNumericalFailure;
 
 // Progress on stderr: an updating line on a terminal, one line per 5 % otherwise.
 gransweep::ProgressFn make_progress(bool quiet, const std::string& phase) {

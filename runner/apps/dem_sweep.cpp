@@ -24,6 +24,7 @@
 #include "campaign_db.hpp"
 #include "executor_command.hpp"
 #include "gransweep/errors.hpp"
+#include "gransweep/exit_codes.hpp"
 #include "gransweep/message_text.hpp"
 #include "precision.hpp"
 #include "query_command.hpp"
@@ -213,7 +214,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return gransweep::exit_code::kInvalidInput;
   }
 
   try {
@@ -224,7 +225,7 @@ int main(int argc, char** argv) {
     for (const auto& line : e.errors()) {
       std::cerr << "error: " << gransweep::echoed(line, gransweep::kMaxErrorLineChars) << "\n";
     }
-    return 2;
+    return gransweep::exit_code::kInvalidInput;
   } catch (const std::exception& e) {  // DbError and anything else
     std::cerr << "error: " << gransweep::echoed(e.what(), gransweep::kMaxErrorLineChars) << "\n";
     return 1;

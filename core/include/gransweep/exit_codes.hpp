@@ -1,0 +1,24 @@
+// The exit codes of the programs, written once. dem-run's are also what dem-sweep reads back
+// from a worker to decide whether a failed job is retried (a deterministic failure, invalid
+// input or numerical, is not). The README's tables of exit codes describe these.
+#pragma once
+
+#include <sysexits.h>
+
+namespace gransweep::exit_code {
+
+constexpr int kDone = 0;
+constexpr int kOther = 1;             // anything else: I/O, a damaged database, a bug
+constexpr int kInvalidInput = 2;      // bad input, named by its JSON pointer or option
+constexpr int kNumericalFailure = 3;  // dem-run: the run went unstable (step, particle, cause)
+// dem-sweep run: the database's file system is full; EX_TEMPFAIL, a failure that goes away
+// once space is freed (the jobs are pending again).
+constexpr int kDiskFull = EX_TEMPFAIL;
+constexpr int kStoppedBySignal = 130;  // dem-sweep run: SIGINT or SIGTERM
+
+// A worker's failure that would recur on a retry.
+constexpr bool deterministic_failure(long long code) {
+  return code == kInvalidInput || code == kNumericalFailure;
+}
+
+}  // namespace gransweep::exit_code
