@@ -19,6 +19,8 @@
 
 #include "bench_specimen.hpp"
 #include "gransweep/errors.hpp"
+#include "gransweep/exit_codes.hpp"
+#include "gransweep/summary.hpp"
 #include "shear_bench.hpp"
 
 namespace {
@@ -66,12 +68,10 @@ std::vector<Variant> effect_variants() {
 
 nlohmann::json phases_json(const StepPhaseTimes& p, double steps) {
   const double ms = 1e3 / steps;
-  return {{"integrate_ms_per_step", p.integrate * ms},
-          {"neighbor_ms_per_step", p.neighbor * ms},
-          {"contacts_ms_per_step", p.contacts * ms},
-          {"gather_ms_per_step", p.gather * ms},
-          {"ledger_ms_per_step", p.ledger * ms},
-          {"thread_idle_ms_per_step", p.thread_idle * ms}};
+  return {
+      {"integrate_ms_per_step", p.integrate * ms}, {"neighbor_ms_per_step", p.neighbor * ms},
+      {"contacts_ms_per_step", p.contacts * ms},   {"gather_ms_per_step", p.gather * ms},
+      {"ledger_ms_per_step", p.ledger * ms},       {"thread_idle_ms_per_step", p.thread_idle * ms}};
 }
 
 }  // namespace
@@ -91,7 +91,14 @@ int main(int argc, char** argv) {
   app.add_option("--cache", cache_dir, "directory of cached specimens");
   app.add_flag("--effects", effects, "also time each effect switched off (effect-cost table)");
   app.add_flag("--phases", phases, "time each phase of the step");
-  CLI11_PARSE(app, argc, argv);
+  app.set_version_flag("--version", version_line("dem-bench"));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // Help and --version exit 0; a bad option exits 2, as in dem-run and dem-sweep.
+    const int code = app.exit(e);
+    return code == 0 ? exit_code::kDone : exit_code::kInvalidInput;
+  }
   omp_set_num_threads(threads);
 
   try {

@@ -12,6 +12,7 @@
 
 #include "gransweep/h5_io.hpp"
 #include "gransweep/json_schema.hpp"
+#include "gransweep/summary.hpp"
 #include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -47,6 +48,17 @@ fs::path write_scene(const fs::path& dir, const nlohmann::json& scene) {
 nlohmann::json pair_scene() {
   return nlohmann::json::parse(
       read_file(fs::path(GRANSWEEP_SOURCE_DIR) / "sweeps/scenes/free-pair.json"));
+}
+
+// --version prints the code version that summaries record, and exits 0.
+TEST(DemRunCli, VersionIsTheCodeVersionOfTheSummaries) {
+  const ScratchDir scratch("cli");
+  const fs::path out = scratch.path() / "version.txt";
+  const Outcome o = dem_run("--version >" + out.string(), scratch.path());
+  EXPECT_EQ(o.exit_code, 0) << o.err;
+  const std::string line = read_file(out);
+  const std::string version = gransweep::provenance_json()["code_version"].get<std::string>();
+  EXPECT_EQ(line.rfind("dem-run " + version + " (", 0), 0u) << line;
 }
 
 TEST(DemRunCli, RunsTheExampleSceneAndWritesAValidSummary) {

@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
   resume_opt->excludes(scene_opt)->excludes(out_opt);
   scene_opt->needs(out_opt);
   out_opt->needs(scene_opt);
+  app.set_version_flag("--version", gransweep::version_line("dem-run"));
   app.add_option("--threads", threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   app.add_flag("--quiet", quiet, "no progress output");

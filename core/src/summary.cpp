@@ -62,6 +62,10 @@ nlohmann::json particle_state_json(const Particles& p) {
   return out;
 }
 
+std::string version_line(const std::string& program) {
+  return program + " " + GRANSWEEP_VERSION + " (" + GRANSWEEP_COMPILER + ")";
+}
+
 nlohmann::json provenance_json() {
   char host[256] = "unknown";
   gethostname(host, sizeof host - 1);

@@ -26,6 +26,7 @@
 #include "gransweep/errors.hpp"
 #include "gransweep/exit_codes.hpp"
 #include "gransweep/message_text.hpp"
+#include "gransweep/summary.hpp"
 #include "precision.hpp"
 #include "query_command.hpp"
 #include "results_view.hpp"
@@ -189,6 +190,7 @@ int main(int argc, char** argv) {
   ::umask(::umask(0) | 022);
   CLI::App app{"dem-sweep: sweep campaigns of dem-run jobs in an SQLite database"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", gransweep::version_line("dem-sweep"));
 
   std::string spec_path, db_path;
   bool rerun_stale = false;
@@ -206,13 +208,33 @@ int main(int argc, char** argv) {
   add_query_command(app);
   add_run_commands(app);  // run, retry, cancel (runner/executor_command.hpp)
 
+  // "dem-sweep help" is what many tools take for --help.
+  if (argc == 2 && std::string(argv[1]) == "help") {
+    app.name(argv[0]);
+    std::cout << app.help();
+    return gransweep::exit_code::kDone;
+  }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    if (app.get_subcommands().empty()) {
+      // No subcommand, or an unknown word where one belongs: say which, then the usage.
+      const std::vector<std::string> words = app.remaining();
+      if (words.empty()) {
+        std::cerr << "error: a subcommand is required\n";
+      } else {
+        std::cerr << "error: unknown subcommand \""
+                  << gransweep::echoed(words.front(), gransweep::kMaxErrorLineChars) << "\"\n";
+      }
+      std::cerr << app.help();
+      return gransweep::exit_code::kInvalidInput;
+    }
     std::cerr << "error: " << e.what() << "\n";
     return gransweep::exit_code::kInvalidInput;
   }

@@ -34,6 +34,26 @@ std::string job_with_mu_p(Db& db, const std::string& mu_p) {
 
 }  // namespace
 
+// --version, "help", a bare call and an unknown word: the version, the usage, and an error
+// that names the word (exit 2, as for every invalid input).
+TEST(DemSweepCli, VersionHelpAndUnknownSubcommands) {
+  ScratchDir dir;
+  auto r = dem_sweep("--version", dir.path());
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out.rfind("dem-sweep ", 0), 0u) << r.out;
+  r = dem_sweep("help", dir.path());
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("Usage:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("submit"), std::string::npos) << r.out;
+  r = dem_sweep("", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("error: a subcommand is required"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Usage:"), std::string::npos) << r.err;
+  r = dem_sweep("frobnicate", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("error: unknown subcommand \"frobnicate\""), std::string::npos) << r.err;
+}
+
 TEST(DemSweepSubmit, SubmitTwiceAddsNoDuplicateJobs) {
   ScratchDir dir;
   write_file(dir / "grid.json",

@@ -15,6 +15,9 @@ nlohmann::json time_step_json(double dt, const StableStep& stable);
 nlohmann::json particle_state_json(const Particles& particles);
 nlohmann::json provenance_json();
 
+// What --version prints: "<program> <git describe> (<compiler>)".
+std::string version_line(const std::string& program);
+
 // Writes text to path through a temporary file in the same directory and a rename, so
 // a reader sees either the old file or the whole new one, never a partial write.
 // summary.json, written atomically after checking that every number in it is finite (a
