@@ -84,9 +84,10 @@ NeighbourOverflow::NeighbourOverflow(std::int64_t particle, std::size_t partners
                                      std::size_t particles)
     : std::runtime_error(
           "particle " + std::to_string(particle) + " has at least " + std::to_string(partners) +
-          " neighbours within the cutoff, and the pair list would exceed " +
-          std::to_string(kMaxContactsPerParticle) + " pairs per particle over the " +
-          std::to_string(particles) + " particles: coincident or deeply overlapping particles"),
+          " neighbours within the cutoff; the pair list allows " +
+          std::to_string(kMaxNeighboursOfOneParticle) + " for one particle and " +
+          std::to_string(kMaxContactsPerParticle) + " per particle on average over the " +
+          std::to_string(particles) + ": coincident or deeply overlapping particles"),
       particle_(particle) {}
 
 bool NeighborList::needs_rebuild(const Box& box, const Particles& particles) const {
@@ -135,8 +136,9 @@ std::size_t NeighborList::rebuild(const Box& box, const Particles& particles,
 
   // Neighbours j > i of each particle, sorted, found independently per particle. The
   // lists are kept from build to build, so after the first few no allocation is left.
-  // Bounded: past kMaxContactsPerParticle pairs per particle in all, the build stops
-  // (coincident particles would otherwise list every pair).
+  // Bounded: past kMaxNeighboursOfOneParticle partners of one particle, or
+  // kMaxContactsPerParticle pairs per particle in all, the build stops (coincident
+  // particles would otherwise list every pair).
   auto& partners = partners_scratch_;
   partners.resize(n);
   const std::size_t budget = static_cast<std::size_t>(kMaxContactsPerParticle) * (n + 1);
@@ -156,19 +158,26 @@ std::size_t NeighborList::rebuild(const Box& box, const Particles& particles,
       count[k] = neighbour_cells(grid, box, k, grid.axis_index(k, xi[k]), near[k]);
     auto& mine = partners[i];
     mine.clear();
-    for (int c = 0; c < count[2]; ++c)
-      for (int b = 0; b < count[1]; ++b)
-        for (int a = 0; a < count[0]; ++a) {
-          const int cell = grid.linear(near[0][a], near[1][b], near[2][c]);
-          for (std::uint32_t q = cell_start[cell]; q < cell_start[cell + 1]; ++q) {
-            const std::int32_t j = static_cast<std::int32_t>(cell_items[q]);
-            if (j <= i || (!i_free && (*group)[j] != 0)) continue;
-            const double cutoff = particles.r[i] + particles.r[j] + skin_;
-            if (box.min_image(xi - particles.x[j]).squaredNorm() < cutoff * cutoff)
-              mine.push_back(j);
+    // False as soon as this particle alone has more partners than any sphere can have.
+    auto collect = [&] {
+      for (int c = 0; c < count[2]; ++c)
+        for (int b = 0; b < count[1]; ++b)
+          for (int a = 0; a < count[0]; ++a) {
+            const int cell = grid.linear(near[0][a], near[1][b], near[2][c]);
+            for (std::uint32_t q = cell_start[cell]; q < cell_start[cell + 1]; ++q) {
+              const std::int32_t j = static_cast<std::int32_t>(cell_items[q]);
+              if (j <= i || (!i_free && (*group)[j] != 0)) continue;
+              const double cutoff = particles.r[i] + particles.r[j] + skin_;
+              if (box.min_image(xi - particles.x[j]).squaredNorm() < cutoff * cutoff) {
+                mine.push_back(j);
+                if (mine.size() > static_cast<std::size_t>(kMaxNeighboursOfOneParticle))
+                  return false;
+              }
+            }
           }
-          if (mine.size() > budget) break;
-        }
+      return true;
+    };
+    if (!collect()) overflow.store(true, std::memory_order_relaxed);
     std::sort(mine.begin(), mine.end());
     if (listed.fetch_add(mine.size(), std::memory_order_relaxed) + mine.size() > budget)
       overflow.store(true, std::memory_order_relaxed);

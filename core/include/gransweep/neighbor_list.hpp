@@ -16,8 +16,9 @@
 
 namespace gransweep {
 
-// A pair list that would hold more than kMaxContactsPerParticle pairs per particle on
-// average (run_limits.hpp): coincident or deeply overlapping particles, never a packing.
+// A pair list that would give one particle more than kMaxNeighboursOfOneParticle partners,
+// or hold more than kMaxContactsPerParticle pairs per particle on average (run_limits.hpp):
+// coincident or deeply overlapping particles, never a packing.
 // Thrown while the list is built, before it grows with the square of the particles.
 class NeighbourOverflow : public std::runtime_error {
  public:

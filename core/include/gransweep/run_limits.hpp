@@ -24,6 +24,9 @@ constexpr long long kMaxShearParticles = 2000000;
 // Contact records per particle in a specimen or checkpoint file (a dense packing has
 // about 6 contacts, and a record exists only while two spheres touch or keep history).
 constexpr long long kMaxContactsPerParticle = 64;
+// Neighbours within the cutoff of one particle: a sphere 30 times the smallest radius has
+// about 4 (R/r + 1)^2 ~ 3800 of the smallest in contact; this allows a ratio of about 45.
+constexpr long long kMaxNeighboursOfOneParticle = 8192;
 // Bytes of a scene file (a free scene of 2e6 particles is about 300 MB of JSON) and of a
 // specimen file (2e6 particles with 64 contact records each is about 17 GB; a real
 // packing holds 6-10).
