@@ -29,10 +29,7 @@
 
 namespace {
 
-using gransweep::exit_code::kDone, gransweep::exit_code::kOther,
-    gransweep::exit_code::kInvalidInput, gransweep::exit_code::kNumericalFailure;
-constexpr int kExitOk = kDone, kExitOther = kOther, kExitInvalid = kInvalidInput,
-              kExitNumerical = kNumericalFailure;
+namespace exit_code = gransweep::exit_code;
 
 // Progress on stderr: an updating line on a terminal, one line per 5 % otherwise.
 gransweep::ProgressFn make_progress(bool quiet, const std::string& phase) {
@@ -116,12 +113,12 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitInvalid;
+    return code == 0 ? exit_code::kDone : exit_code::kInvalidInput;
   }
   if (threads > 0) omp_set_num_threads(threads);
   if (scene_path.empty() && resume_dir.empty()) {
     std::cerr << "error: give a SCENE with --out DIR, or --resume DIR\n";
-    return kExitInvalid;
+    return exit_code::kInvalidInput;
   }
   const bool resume = !resume_dir.empty();
   if (resume) {
@@ -133,7 +130,7 @@ int main(int argc, char** argv) {
     const gransweep::Scene scene = gransweep::load_scene_file(scene_path);
     if (resume && std::filesystem::exists(out_dir + "/summary.json")) {
       if (!quiet) std::cerr << "dem-run: " << out_dir << " is already complete\n";
-      return kExitOk;
+      return exit_code::kDone;
     }
     std::filesystem::create_directories(out_dir);
     // The stiff spring that sets dt goes into the log even when the run fails later.
@@ -144,7 +141,7 @@ int main(int argc, char** argv) {
     if (scene.kind == "free") {
       nlohmann::json summary = gransweep::run_free_scene(scene, make_progress(quiet, scene.kind));
       gransweep::write_summary(out_dir + "/summary.json", summary);
-      return kExitOk;
+      return exit_code::kDone;
     }
     if (!resume) {  // the scene as run, for --resume, with its specimen path resolved
       nlohmann::json copy = gransweep::parse_json_input(
@@ -154,18 +151,18 @@ int main(int argc, char** argv) {
     }
     if (prepare_only) {
       gransweep::prepare_specimen_only(scene, out_dir, make_phase_progress(quiet));
-      return kExitOk;
+      return exit_code::kDone;
     }
     gransweep::run_shear_scene(scene, out_dir, resume, make_phase_progress(quiet));
-    return kExitOk;
+    return exit_code::kDone;
   } catch (const gransweep::InvalidInput& e) {
     for (const auto& line : e.errors()) std::cerr << "error: " << line << "\n";
-    return kExitInvalid;
+    return exit_code::kInvalidInput;
   } catch (const gransweep::NumericalFailure& e) {
     std::cerr << "numerical failure: " << e.what() << "\n";
-    return kExitNumerical;
+    return exit_code::kNumericalFailure;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return kExitOther;
+    return exit_code::kOther;
   }
 }

@@ -266,28 +266,31 @@ std::string read_string_dataset(const H5::Group& g, const std::string& name) {
 
 // ---- the ledger ----------------------------------------------------------------------
 
-// The ledger's fields by name, so writing and reading cannot drift apart.
+// The ledger's fields by name, so writing and reading cannot drift apart. A field added
+// after files were first written is marked kAddedLater: an older file lacks it, and it
+// reads as zero.
+constexpr bool kAddedLater = true;
 template <class L, class F1, class F4>
 void for_each_ledger_field(L& l, F1 scalar, F4 modes) {
-  scalar("work_in", l.work_in);
-  scalar("work_gravity", l.work_gravity);
-  scalar("kinetic_initial", l.kinetic_initial);
-  scalar("kinetic_translational", l.kinetic_translational);
-  scalar("kinetic_rotational", l.kinetic_rotational);
+  scalar("work_in", l.work_in, false);
+  scalar("work_gravity", l.work_gravity, kAddedLater);
+  scalar("kinetic_initial", l.kinetic_initial, false);
+  scalar("kinetic_translational", l.kinetic_translational, false);
+  scalar("kinetic_rotational", l.kinetic_rotational, false);
   modes("stored_initial", l.stored_initial);
   modes("stored", l.stored);
   modes("contact_work", l.contact_work);
-  scalar("damped_normal", l.damped_normal);
-  scalar("damped_tangential", l.damped_tangential);
-  scalar("normal_loading_work", l.normal_loading_work);
-  scalar("tangential_limit_work", l.tangential_limit_work);
-  scalar("max_abs_residual", l.max_abs_residual);
-  scalar("max_scale", l.max_scale);
+  scalar("damped_normal", l.damped_normal, false);
+  scalar("damped_tangential", l.damped_tangential, false);
+  scalar("normal_loading_work", l.normal_loading_work, kAddedLater);
+  scalar("tangential_limit_work", l.tangential_limit_work, kAddedLater);
+  scalar("max_abs_residual", l.max_abs_residual, false);
+  scalar("max_scale", l.max_scale, false);
 }
 
 void write_ledger(const H5::Group& g, const EnergyLedger& l) {
   for_each_ledger_field(
-      l, [&](const char* n, const double& v) { write_attr(g, n, &v); },
+      l, [&](const char* n, const double& v, bool) { write_attr(g, n, &v); },
       [&](const char* n, const ModeEnergies& m) {
         const double v[4] = {m.normal, m.tangential, m.rolling, m.twisting};
         write_attr(g, n, v, 4);
@@ -299,13 +302,8 @@ EnergyLedger read_ledger(const H5::Group& g) {
   EnergyLedger l;
   for_each_ledger_field(
       l,
-      [&](const char* n, double& v) {
-        // Files written before these diagnostics existed lack them: read as zero.
-        const std::string name = n;
-        if ((name == "work_gravity" || name == "normal_loading_work" ||
-             name == "tangential_limit_work") &&
-            !g.attrExists(n))
-          return void(v = 0);
+      [&](const char* n, double& v, bool added_later) {
+        if (added_later && !g.attrExists(n)) return void(v = 0);
         read_attr(g, n, &v);
       },
       [&](const char* n, ModeEnergies& m) {

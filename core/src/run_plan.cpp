@@ -45,7 +45,8 @@ bool positive_finite(double x) {
 }
 
 // A free scene: the steps, the energies its particles can reach, the initial overlaps.
-void check_free_plan(const Scene& scene, const TimeStep& ts, std::vector<std::string>& errors) {
+void check_free_plan(const Scene& scene, const Particles& P, const TimeStep& ts,
+                     std::vector<std::string>& errors) {
   const double steps = std::ceil(scene.time.duration / ts.dt - 1e-9);
   if (steps > kMaxRunSteps) {
     // The explicit dt, if the scene gives one, is what makes the count; else the duration.
@@ -54,7 +55,6 @@ void check_free_plan(const Scene& scene, const TimeStep& ts, std::vector<std::st
                      " steps of dt " + num(ts.dt) + " s, above the limit of " + num(kMaxRunSteps) +
                      " steps per run");
   }
-  const Particles P = make_particles(scene);
   const double g = scene.gravity.stableNorm();
   double shortest_period = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k)
@@ -193,11 +193,15 @@ std::string describe_time_step(const TimeStep& ts) {
   return line.str();
 }
 
-double shear_steps(const Scene& scene, double h0, double dt) {
+double shear_travel(const Scene& scene, double h0) {
   const Loading& L = scene.loading;
-  const double travel =
-      (L.mode == "cyclic" ? 4.0 * L.strain_amplitude * L.cycles : L.max_strain) * h0;
-  return std::ceil(travel / (L.shear_velocity * dt) - 1e-9);
+  // The run's own association of the products (the amplitude in m first), so the step
+  // count is bitwise the one the shear driver has always used.
+  return L.mode == "cyclic" ? 4.0 * (L.strain_amplitude * h0) * L.cycles : L.max_strain * h0;
+}
+
+double shear_steps(const Scene& scene, double h0, double dt) {
+  return std::ceil(shear_travel(scene, h0) / (scene.loading.shear_velocity * dt) - 1e-9);
 }
 
 std::vector<std::string> check_shear_steps(const Scene& scene, double h0_low, double h0_high,
@@ -231,9 +235,11 @@ std::vector<std::string> check_shear_steps(const Scene& scene, double h0_low, do
 }
 
 std::vector<std::string> check_run_plan(const Scene& scene) {
+  // Built once: a free scene's probe is all its particles, which the checks below read too.
+  const Particles probe = time_step_probe(scene);
   TimeStep ts;
   try {
-    ts = resolve_time_step(scene, time_step_probe(scene));
+    ts = resolve_time_step(scene, probe);
   } catch (const InvalidInput& e) {
     return e.errors();
   }
@@ -245,7 +251,7 @@ std::vector<std::string> check_run_plan(const Scene& scene) {
       errors = check_shear_steps(scene, low, high, ts.dt);
     }
   } else {
-    check_free_plan(scene, ts, errors);
+    check_free_plan(scene, probe, ts, errors);
   }
   return errors;
 }

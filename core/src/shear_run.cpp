@@ -123,7 +123,7 @@ class ShearDriver {
                         std::max(1.0, 10.0 * scene.loading.shear_velocity));
     const Loading& L = scene.loading;
     amplitude_ = L.strain_amplitude * d_.h0;
-    total_travel_ = (L.mode == "cyclic" ? 4.0 * amplitude_ * L.cycles : L.max_strain * d_.h0);
+    total_travel_ = shear_travel(scene, d_.h0);
     total_steps_ = shear_steps(scene, d_.h0, dt);
     if (auto errors = check_shear_steps(scene, d_.h0, d_.h0, dt); !errors.empty())
       throw InvalidInput(std::move(errors));

@@ -35,6 +35,10 @@ TimeStep resolve_time_step(const Scene& scene, const Particles& probe);
 // spring; normal 1.02e-06 s, ...)".
 std::string describe_time_step(const TimeStep& ts);
 
+// The platen's path length (m) over the whole run for a layer of height h0 (m): max_strain
+// h0, or 4 amplitude cycles h0 for cyclic loading.
+double shear_travel(const Scene& scene, double h0);
+
 // Shear steps for a layer of height h0 (m), and the problems with that count: above
 // kMaxRunSteps, or fewer than one step per series sample. Empty when it can run.
 double shear_steps(const Scene& scene, double h0, double dt);
