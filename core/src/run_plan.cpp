@@ -40,6 +40,14 @@ std::string radius_pointer(const Scene& scene) {
   return "/particles/" + std::to_string(it - p.begin()) + "/r";
 }
 
+// Where the run's dt comes from, for messages about step counts: the explicit dt, or
+// dt_safety times the stable step.
+std::string dt_source(const Scene& scene) {
+  return scene.time.dt ? " (" + pointer_for(scene.kind, "dt") + ")"
+                       : " (" + pointer_for(scene.kind, "dt_safety") + " " +
+                             num(scene.time.dt_safety) + " x the stable step)";
+}
+
 bool positive_finite(double x) {
   return x > 0 && std::isfinite(x);
 }
@@ -52,8 +60,8 @@ void check_free_plan(const Scene& scene, const Particles& P, const TimeStep& ts,
     // The explicit dt, if the scene gives one, is what makes the count; else the duration.
     const std::string at = scene.time.dt ? pointer_for(scene.kind, "dt") : "/time/duration";
     errors.push_back(at + ": time.duration " + num(scene.time.duration) + " s takes " + num(steps) +
-                     " steps of dt " + num(ts.dt) + " s, above the limit of " + num(kMaxRunSteps) +
-                     " steps per run");
+                     " steps of dt " + num(ts.dt) + " s" + dt_source(scene) +
+                     ", above the limit of " + num(kMaxRunSteps) + " steps per run");
   }
   const double g = scene.gravity.stableNorm();
   double shortest_period = std::numeric_limits<double>::infinity();
@@ -208,7 +216,7 @@ std::vector<std::string> check_shear_steps(const Scene& scene, double h0_low, do
                                            double dt) {
   std::vector<std::string> errors;
   const Loading& L = scene.loading;
-  const std::string cause = scene.time.dt ? " (" + pointer_for(scene.kind, "dt") + ")" : "";
+  const std::string cause = dt_source(scene);
   const double most = shear_steps(scene, h0_low, dt);
   if (most > kMaxRunSteps) {
     // An explicit dt, if the scene gives one, is what makes the count; else the velocity.
