@@ -79,7 +79,7 @@ template <class T>
     s.delta_prev = select(fresh, zero, s.delta_prev);
     s.ft = select(fresh, V3<T>::zero(), s.ft);
   }
-  const T fn = NormalWaltonBraun::force(T(p.kn), T(law.ku), in.delta, s.delta_max);
+  const T fn = NormalWaltonBraun::force(T(p.kn), T(law.normal.ku), in.delta, s.delta_max);
   const T arm_a_len = in.ra - half * in.delta, arm_b_len = in.rb - half * in.delta;
   const V3<T> w_arm = arm_a_len * in.wa + arm_b_len * in.wb;
   const V3<T> v = (in.va - in.vb) - cross(w_arm, n);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "gransweep/contact_models/registry.hpp"
 #include "gransweep/errors.hpp"
 #include "gransweep/free_run.hpp"
 #include "gransweep/neighbor_list.hpp"
@@ -18,12 +19,21 @@ std::string num(double x) {
   return format_number(x, 6);
 }
 
-// The stiffness each stable_dt.hpp mode is the time of.
-std::string stiffness_pointer(const std::string& mode) {
-  if (mode == "tangential") return "/contact/ks";
-  if (mode == "rolling") return "/contact/kr";
-  if (mode == "twisting") return "/contact/ktw";
-  return "/contact/kn";  // normal: the unload stiffness E_r K_n
+// The field that sets the stiffness each stable_dt.hpp mode is the time of.
+std::string stiffness_pointer(const std::string& mode, const ContactParams& c) {
+  std::string field;
+  if (mode == "tangential") {
+    TangentialModels::visit(c.tangential_model,
+                            [&](auto m) { field = decltype(m)::type::stiffness_field; });
+  } else if (mode == "rolling") {
+    field = "kr";
+  } else if (mode == "twisting") {
+    field = "ktw";
+  } else {  // normal: for walton_braun the unload stiffness E_r K_n
+    NormalModels::visit(c.normal_model,
+                        [&](auto m) { field = decltype(m)::type::stiffness_field; });
+  }
+  return "/contact/" + field;
 }
 
 // Where the probe's smallest particle comes from, for messages.
@@ -151,7 +161,7 @@ Particles time_step_probe(const Scene& scene) {
 }
 
 TimeStep resolve_time_step(const Scene& scene, const Particles& probe) {
-  const StableStep stable = estimate_stable_step(scene.contact, probe);
+  const StableStep stable = estimate_stable_step(scene.contact, probe, scene.numerics.max_overlap);
   const double m_min = *std::min_element(probe.m.begin(), probe.m.end());
   const double i_min = *std::min_element(probe.inertia.begin(), probe.inertia.end());
   if (!positive_finite(m_min) || !positive_finite(i_min)) {
@@ -162,7 +172,7 @@ TimeStep resolve_time_step(const Scene& scene, const Particles& probe) {
   }
   for (const ModeTime& m : stable.modes) {
     if (!positive_finite(m.seconds)) {
-      throw InvalidInput({stiffness_pointer(m.mode) + ": the " + m.mode +
+      throw InvalidInput({stiffness_pointer(m.mode, scene.contact) + ": the " + m.mode +
                           " spring gives a stable step of " + num(m.seconds) +
                           " s with the smallest particle (" + radius_pointer(scene) +
                           "); the stiffness (for the normal spring E_r K_n) must be a "

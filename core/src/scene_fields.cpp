@@ -1,6 +1,9 @@
 #include "gransweep/scene_fields.hpp"
 
 #include <filesystem>
+#include <stdexcept>
+
+#include "gransweep/contact_models/registry.hpp"
 
 namespace gransweep {
 namespace {
@@ -141,6 +144,46 @@ SceneField follows(std::string pointer, SceneKinds kinds, Get get,
   return f;
 }
 
+// The field only enters the canonical scene when `present` holds (a parameter the
+// scene's contact models do not use).
+SceneField only_if(SceneField f, std::function<bool(const Scene&)> present) {
+  f.present = std::move(present);
+  return f;
+}
+
+// A contact model's name (registry.hpp), held as its index in List. The default model
+// stays out of the canonical scene, so a scene that does not choose keeps the identity it
+// had before the models could be chosen.
+template <class List>
+SceneField model_field(std::string pointer, std::uint8_t ContactParams::*member) {
+  SceneField f;
+  f.pointer = std::move(pointer);
+  f.kinds = kBothKinds;
+  f.read = [member, at = f.pointer](const Json& j, Scene& s) {
+    const std::size_t index = List::index_of(j.get<std::string>());
+    if (index >= List::size)  // the schema's enum and the registry disagree
+      throw std::logic_error(at + ": " + j.get<std::string>() + " is not in the model registry");
+    s.contact.*member = static_cast<std::uint8_t>(index);
+  };
+  f.write = [member](const Scene& s) { return Json(std::string(List::names[s.contact.*member])); };
+  f.present = [member](const Scene& s) { return s.contact.*member != 0; };
+  return f;
+}
+
+bool walton_braun(const Scene& s) {
+  return s.contact.normal_model == NormalModels::index_of("walton_braun");
+}
+bool linear_tangential(const Scene& s) {
+  return s.contact.tangential_model == TangentialModels::index_of("linear");
+}
+bool separate_twisting(const Scene& s) {
+  return s.contact.twisting_model == TwistingModels::index_of("separate");
+}
+// Whether the scene's models read E and nu (hertz or mindlin).
+bool elastic_constants_used(const Scene& s) {
+  return !walton_braun(s) || !linear_tangential(s);
+}
+
 // specimen.file: a relative path is read against the scene file's directory (when the
 // scene came from a file), and the identity holds it absolute and normalised, so the same
 // file named two ways is one job and two files of one name are two.
@@ -175,27 +218,38 @@ std::vector<SceneField> build_table() {
       field(
           "/kind", both, [](auto& s) -> auto& { return s.kind; }),
 
-      // The contact law, both kinds (a simple_shear scene's shear phase).
+      // The contact law, both kinds (a simple_shear scene's shear phase): the models, then
+      // their parameters, each in the identity only where the models use it.
+      model_field<NormalModels>("/contact/normal", &ContactParams::normal_model),
+      model_field<TangentialModels>("/contact/tangential", &ContactParams::tangential_model),
+      model_field<TwistingModels>("/contact/twisting", &ContactParams::twisting_model),
       field(
-          "/contact/kn", both, [](auto& s) -> auto& { return s.contact.kn; }),
+          "/contact/kn", both, [](auto& s) -> auto& { return s.contact.kn; }, walton_braun),
       field(
-          "/contact/ks", both, [](auto& s) -> auto& { return s.contact.ks; }),
+          "/contact/ks", both, [](auto& s) -> auto& { return s.contact.ks; }, linear_tangential),
       field(
           "/contact/kr", both, [](auto& s) -> auto& { return s.contact.kr; }),
       follows(
           "/contact/ktw", both, [](auto& s) -> auto& { return s.contact.ktw; },
           [](Scene& s) { s.contact.ktw = s.contact.kr; }),
       field(
-          "/contact/er", both, [](auto& s) -> auto& { return s.contact.er; }),
+          "/contact/er", both, [](auto& s) -> auto& { return s.contact.er; }, walton_braun),
       field(
           "/contact/mu_p", both, [](auto& s) -> auto& { return s.contact.mu_p; }),
       field(
           "/contact/mu_r", both, [](auto& s) -> auto& { return s.contact.mu_r; }),
-      follows(
-          "/contact/mu_tw", both, [](auto& s) -> auto& { return s.contact.mu_tw; },
-          [](Scene& s) { s.contact.mu_tw = s.contact.mu_r; }),
+      only_if(follows(
+                  "/contact/mu_tw", both, [](auto& s) -> auto& { return s.contact.mu_tw; },
+                  [](Scene& s) { s.contact.mu_tw = s.contact.mu_r; }),
+              separate_twisting),
       field(
           "/contact/damping", both, [](auto& s) -> auto& { return s.contact.damping; }),
+      field(
+          "/contact/youngs_modulus", both,
+          [](auto& s) -> auto& { return s.contact.youngs_modulus; }, elastic_constants_used),
+      field(
+          "/contact/poisson_ratio", both, [](auto& s) -> auto& { return s.contact.poisson_ratio; },
+          elastic_constants_used),
 
       field(
           "/numerics/skin", both, [](auto& s) -> auto& { return s.numerics.skin; }),

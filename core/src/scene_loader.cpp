@@ -20,6 +20,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "gransweep/compiled_contact_models.hpp"
+#include "gransweep/contact_models/registry.hpp"
 #include "gransweep/embedded_schemas.hpp"
 #include "gransweep/errors.hpp"
 #include "gransweep/input_file.hpp"
@@ -249,6 +251,55 @@ std::vector<std::string> check_shear(const Scene& s) {
   return errors;
 }
 
+// The contact parameters against the contact models that read them, one line per
+// problem: a parameter the models do not use is refused rather than ignored (it would
+// otherwise look like it mattered), and one they need must be given. Then the
+// composition must be one this build compiles.
+std::vector<std::string> check_contact_models(const Json& doc, const Scene& s) {
+  std::vector<std::string> errors;
+  const ContactParams& c = s.contact;
+  const Json contact = doc.value("contact", Json::object());
+  const std::string normal(NormalModels::names[c.normal_model]);
+  const std::string tangential(TangentialModels::names[c.tangential_model]);
+  const bool walton_braun = c.normal_model == NormalModels::index_of("walton_braun");
+  const bool linear = c.tangential_model == TangentialModels::index_of("linear");
+  const bool separate = c.twisting_model == TwistingModels::index_of("separate");
+  const auto refuse = [&](const char* key, const std::string& why) {
+    if (contact.contains(key)) errors.push_back(std::string("/contact/") + key + ": " + why);
+  };
+  if (!walton_braun) {
+    refuse("kn", "has no meaning with /contact/normal \"" + normal +
+                     "\" (its stiffness follows from youngs_modulus and poisson_ratio); remove it");
+    refuse("er", "has no meaning with /contact/normal \"" + normal +
+                     "\" (an elastic law has no unload stiffening); remove it");
+  }
+  if (!linear) {
+    refuse("ks", "has no meaning with /contact/tangential \"" + tangential +
+                     "\" (its stiffness follows from youngs_modulus and poisson_ratio); remove it");
+  }
+  if (!separate) {
+    refuse("mu_tw",
+           "has no meaning with /contact/twisting \"coupled\" (one cap, mu_r R* f_n, holds the "
+           "rolling and twisting moment together); remove it");
+  }
+  const bool elastic = !walton_braun || !linear;
+  for (const char* key : {"youngs_modulus", "poisson_ratio"}) {
+    if (!elastic) {
+      refuse(key,
+             "is only read by /contact/normal \"hertz\" or /contact/tangential "
+             "\"mindlin\", and this scene's models are walton_braun and linear; remove it");
+    } else if (!contact.contains(key)) {
+      errors.push_back(std::string("/contact/") + key + ": required with /contact/normal \"" +
+                       normal + "\" and /contact/tangential \"" + tangential + "\"" +
+                       (std::string(key) == "youngs_modulus" ? " (E of the particles, Pa, > 0)"
+                                                             : " (nu, 0 to below 0.5)"));
+    }
+  }
+  if (errors.empty() && compiled_contact_kernels(c) == nullptr)
+    errors.push_back("/contact/normal: " + uncompiled_contact_models_message(c));
+  return errors;
+}
+
 // Wraps x into [0, L) on the periodic axes, exactly. Box::wrap's x - L * floor(x / L)
 // leaves a tiny negative x when x / L rounds onto a whole number (x = -0.2, L = 0.01
 // gives -6.9e-18 with FMA), and any x at all beyond |x| / L = 2^53 (x = 1e20, L = 0.3
@@ -271,6 +322,8 @@ Scene load_scene_text(const std::string& json_text, const std::string& source_di
   }
   Scene scene = build(doc, source_dir);
   auto errors = scene.kind == "simple_shear" ? check_shear(scene) : check_free(scene);
+  const auto model_errors = check_contact_models(doc, scene);
+  errors.insert(errors.end(), model_errors.begin(), model_errors.end());
   if (!errors.empty()) fail(std::move(errors));
   for (ParticleInit& p : scene.particles) wrap_into_box(scene.box, p.x);
   if (auto plan = check_run_plan(scene); !plan.empty()) fail(std::move(plan));

@@ -108,7 +108,7 @@ Specimen read_specimen_input(const std::string& path) {
 // scenes differing in the shear phase (mu_p, mu_r, velocity) prepare the very same
 // specimen.
 double preparation_dt(const Scene& scene, const Particles& probe) {
-  const StableStep s = estimate_stable_step(preparation_contact(scene), probe);
+  const StableStep s = estimate_stable_step(preparation_contact(scene), probe, scene.numerics.max_overlap);
   return scene.time.dt ? std::min(*scene.time.dt, s.dt) : scene.time.dt_safety * s.dt;
 }
 

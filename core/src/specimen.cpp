@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "gransweep/contact_models/registry.hpp"
 #include "gransweep/errors.hpp"
 #include "gransweep/free_run.hpp"
 
@@ -153,19 +154,36 @@ double PlatenServo::accumulate(double summed_error, double measured_stress) cons
                     bound);
 }
 
+// The normal stiffness of a typical contact under the target stress: K_n for
+// walton_braun; for a stiffness that grows with the overlap, the tangent stiffness of two
+// mean spheres (R* = r_mean / 2) carrying sigma_n d_mean^2.
+namespace {
+double servo_stiffness(const Scene& scene, const Particles& particles) {
+  double r_sum = 0;
+  for (double r : particles.r) r_sum += r;
+  const double r_mean = r_sum / static_cast<double>(particles.size());
+  const double force = scene.loading.normal_stress_kpa * 1e3 * 4 * r_mean * r_mean;
+  double k = 0;
+  NormalModels::visit(scene.contact.normal_model, [&](auto model) {
+    k = decltype(model)::type::servo_stiffness(scene.contact, 0.5 * r_mean, force);
+  });
+  return k;
+}
+}  // namespace
+
 PlatenServo make_servo(const Scene& scene, const Box& box, const Particles& particles, double dt,
                        double max_speed) {
   double mass = 0;
   for (double m : particles.m) mass += m;
-  const double contact_time =
-      std::sqrt(mass / static_cast<double>(particles.size()) / scene.contact.kn);
+  const double stiffness = servo_stiffness(scene, particles);
+  const double contact_time = std::sqrt(mass / static_cast<double>(particles.size()) / stiffness);
   PlatenServo s;
   s.target_stress = scene.loading.normal_stress_kpa * 1e3;
   s.area = box.size[0] * box.size[2];
   s.dt_over_contact_time = dt / contact_time;
   s.gain_per_step = std::min(0.5, scene.numerics.servo_gain * dt / contact_time);
   s.integral_gain = scene.numerics.servo_integral;
-  s.stiffness = scene.contact.kn;
+  s.stiffness = stiffness;
   s.max_speed = max_speed;
   return s;
 }

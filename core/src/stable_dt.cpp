@@ -5,12 +5,16 @@
 #include <limits>
 #include <stdexcept>
 
+#include "gransweep/contact_models/registry.hpp"
+
 namespace gransweep {
 
-StableStep estimate_stable_step(const ContactParams& contact, const Particles& particles) {
+StableStep estimate_stable_step(const ContactParams& contact, const Particles& particles,
+                                double max_overlap) {
   if (particles.size() == 0) throw std::invalid_argument("estimate_stable_step: no particles");
   const double m_min = *std::min_element(particles.m.begin(), particles.m.end());
   const double i_min = *std::min_element(particles.inertia.begin(), particles.inertia.end());
+  const double r_min = *std::min_element(particles.r.begin(), particles.r.end());
 
   StableStep out{std::numeric_limits<double>::infinity(), "", {}};
   auto consider = [&](const char* mode, double inertia, double stiffness) {
@@ -21,10 +25,17 @@ StableStep estimate_stable_step(const ContactParams& contact, const Particles& p
       out.limiting_mode = mode;
     }
   };
-  consider("normal", m_min, contact.ku());
-  if (contact.tangential_acts()) consider("tangential", m_min, 3.5 * contact.ks);
-  if (contact.rolling_acts()) consider("rolling", i_min, contact.kr);
-  if (contact.twisting_acts()) consider("twisting", i_min, contact.ktw);
+  double kn = 0, kt = 0;
+  NormalModels::visit(contact.normal_model, [&](auto model) {
+    kn = decltype(model)::type::stable_stiffness(contact, r_min, max_overlap);
+  });
+  TangentialModels::visit(contact.tangential_model, [&](auto model) {
+    kt = decltype(model)::type::stable_stiffness(contact, r_min, max_overlap);
+  });
+  consider("normal", m_min, kn);
+  if (contact.tangential_acts()) consider("tangential", m_min, 3.5 * kt);
+  if (contact.rolling_acts() && contact.kr > 0) consider("rolling", i_min, contact.kr);
+  if (contact.twisting_acts() && contact.ktw > 0) consider("twisting", i_min, contact.ktw);
   return out;
 }
 

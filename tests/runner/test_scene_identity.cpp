@@ -171,12 +171,38 @@ Json free_base() {
                                               "/scenes"));
 }
 
-// Tries each candidate value of the leaf in the base document (alone, or with one
-// sibling key removed, for keys that exclude each other such as dt and dt_safety) and
-// returns the first changed document the loader accepts.
+// The base with other contact models: each sets its models and the parameters they need
+// and removes the ones they refuse (scene_loader.cpp, check_contact_models), so that a
+// model's own parameters have a document to change them in.
+std::vector<Json> with_other_contact_models(const Json& base) {
+  std::vector<Json> out;
+  const std::pair<Json, std::vector<const char*>> presets[] = {
+      {{{"normal", "hertz"},
+        {"tangential", "mindlin"},
+        {"youngs_modulus", 7e10},
+        {"poisson_ratio", 0.25}},
+       {"kn", "er", "ks"}},
+      {{{"normal", "hertz"}, {"youngs_modulus", 7e10}, {"poisson_ratio", 0.25}}, {"kn", "er"}},
+      {{{"twisting", "coupled"}}, {"mu_tw"}},
+  };
+  for (const auto& [set, removed] : presets) {
+    Json v = base;
+    for (const auto& [key, value] : set.items()) v["contact"][key] = value;
+    for (const char* key : removed) v["contact"].erase(key);
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+// Tries each candidate value of the leaf in the base document (alone, with one sibling
+// key removed, for keys that exclude each other such as dt and dt_safety, or with other
+// contact models) and returns the first document the loader accepts whose identity
+// differs from the base's and holds the leaf (a model named at its default is the same
+// scene, and stays out of the identity).
 std::optional<Json> valid_change(const Json& base, const Leaf& leaf, bool& refused) {
   const Pointer at(leaf.pointer);
   const Json now = base.contains(at) ? base.at(at) : Json();
+  const std::string base_identity = load(base).canonical->dump();
   std::vector<Json> variants = {base};
   const Json& parent = base.contains(at.parent_pointer()) ? base.at(at.parent_pointer()) : Json();
   if (parent.is_object()) {
@@ -187,12 +213,14 @@ std::optional<Json> valid_change(const Json& base, const Leaf& leaf, bool& refus
       variants.push_back(v);
     }
   }
+  for (Json& v : with_other_contact_models(base)) variants.push_back(std::move(v));
   refused = false;
   for (const Json& c : candidates(now, leaf.schema)) {
     for (Json doc : variants) {
       doc[at] = c;
       const Outcome o = load(doc);
-      if (o.canonical) return doc;
+      if (o.canonical && o.canonical->dump() != base_identity && o.canonical->contains(at))
+        return doc;
       if (refused_for_kind(o.errors, leaf.pointer)) {
         refused = true;
         return std::nullopt;

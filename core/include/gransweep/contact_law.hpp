@@ -1,7 +1,8 @@
-// The full contact law of docs/physics.md, section 1, composed at compile time from the effects
-// a scene uses. Rolling, twisting, viscous damping and the per-contact energy ledger are
-// template switches: a scene that leaves one out runs an instantiation in which that
-// code does not exist.
+// The full contact law of docs/physics.md, section 1, composed at compile time from one
+// sub-model per axis (contact_models/registry.hpp: normal, tangential, twisting) and the
+// effects a scene uses. Rolling, twisting, viscous damping and the per-contact energy
+// ledger are template switches: a scene that leaves one out runs an instantiation in
+// which that code does not exist.
 //
 // The law is written once, branch-free, over a number type T (lanes.hpp): T = double
 // evaluates one contact, T = DoubleLanes a pack of contacts side by side (the contact
@@ -16,10 +17,10 @@
 
 #include <cmath>
 
+#include "gransweep/contact_models/registry.hpp"
 #include "gransweep/contact_params.hpp"
 #include "gransweep/contact_state.hpp"
 #include "gransweep/lanes.hpp"
-#include "gransweep/normal_walton_braun.hpp"
 #include "gransweep/objective_rotation.hpp"
 #include "gransweep/spring_with_limit.hpp"
 #include "gransweep/vec.hpp"
@@ -27,31 +28,29 @@
 namespace gransweep {
 
 // ledger: the per-mode work and stored energy of every contact (the energy ledger).
-template <bool kRolling, bool kTwisting, bool kDamping, bool kLedger = true>
+// Model: the composition of sub-models (registry.hpp).
+template <bool kRolling, bool kTwisting, bool kDamping, bool kLedger = true,
+          class kModel = DefaultModel>
 struct Effects {
   static constexpr bool rolling = kRolling;
   static constexpr bool twisting = kTwisting;
   static constexpr bool damping = kDamping;
   static constexpr bool ledger = kLedger;
+  using Model = kModel;
 };
 
-// The parameters with the constants the law derives from them, computed once per
+// The parameters with the constants each sub-model derives from them, computed once per
 // contact loop instead of once per contact (no division or sqrt of constants inside).
-struct ContactLaw {
-  explicit ContactLaw(const ContactParams& params)
-      : p(params),
-        ku(params.ku()),
-        half_inv_ku(0.5 / ku),
-        half_inv_ks(params.ks > 0 ? 0.5 / params.ks : 0.0),
-        half_inv_kr(params.kr > 0 ? 0.5 / params.kr : 0.0),
-        half_inv_ktw(params.ktw > 0 ? 0.5 / params.ktw : 0.0),
-        damping_n(2.0 * params.damping * std::sqrt(ku)),
-        damping_t(2.0 * params.damping * std::sqrt(params.ks)) {}
+template <class Model>
+struct LawOf {
+  explicit LawOf(const ContactParams& params)
+      : p(params), normal(params), tangential(params), twisting(params) {}
   ContactParams p;
-  double ku;
-  double half_inv_ku, half_inv_ks, half_inv_kr, half_inv_ktw;  // 1 / (2 k): spring energy
-  double damping_n, damping_t;  // 2 beta sqrt(K): times sqrt(m*), the damper coefficient
+  typename Model::Normal::Constants normal;
+  typename Model::Tangential::Constants tangential;
+  typename Model::Twisting::Constants twisting;
 };
+using ContactLaw = LawOf<DefaultModel>;
 
 // The history of contacts (ContactState) in T.
 template <class T>
@@ -91,9 +90,13 @@ struct ResultOf {
 };
 
 template <class Fx, class T>
-[[gnu::always_inline]] inline void contact_law(const ContactLaw& law, const PairOf<T>& in,
-                                               double dt_value, StateOf<T>& s, ResultOf<T>& out) {
+[[gnu::always_inline]] inline void contact_law(const LawOf<typename Fx::Model>& law,
+                                               const PairOf<T>& in, double dt_value, StateOf<T>& s,
+                                               ResultOf<T>& out) {
   using M = MaskOf<T>;
+  using Normal = typename Fx::Model::Normal;
+  using Tangential = typename Fx::Model::Tangential;
+  using Twisting = typename Fx::Model::Twisting;
   const ContactParams& p = law.p;
   const T zero(0.0), half(0.5), dt(dt_value);
   const V3<T>& n = in.n;
@@ -119,16 +122,17 @@ template <class Fx, class T>
   }
 
   // Normal spring.
-  const T fn = NormalWaltonBraun::force(T(p.kn), T(law.ku), in.delta, s.delta_max);
+  const T rstar = in.ra * in.rb / (in.ra + in.rb);
+  const NormalForce<T> normal = Normal::evaluate(law.normal, in.delta, rstar, s.delta_max);
+  const T fn = normal.fn;
   const T d_delta = in.delta - s.delta_prev;
   if constexpr (Fx::ledger) {
     out.work.normal = half * (s.fn_prev + fn) * d_delta;
-    out.stored.normal = fn * fn * T(law.half_inv_ku);
+    out.stored.normal = Normal::stored(law.normal, normal, in.delta);
     // The paper's eq. 20 books every loading increment as dissipated; kept beside the
     // ledger (not in it) so the two accountings can be compared on one run.
     out.normal_loading_work = select(d_delta > zero, out.work.normal, zero);
   }
-  const M off_virgin = in.delta < s.delta_max;
 
   // Relative motion of the contact points; branch vectors from centre to contact.
   const T arm_a_len = in.ra - half * in.delta, arm_b_len = in.rb - half * in.delta;
@@ -155,16 +159,18 @@ template <class Fx, class T>
 
   // Tangential spring with Coulomb limit.
   rotate_with_contact(s.ft, n, spin_angle);
+  const TangentialSpring<T> spring =
+      Tangential::spring(law.tangential, in.delta, s.delta_prev, rstar, s.ft);
   const V3<T> ft_old = s.ft;
   const V3<T> arm_turn = cross(w_arm, n_dot);
   const V3<T> slip_increment =
       vt * dt + cross(turn, vt) +
       half_dt2 * (arm_turn - dot(arm_turn, n) * n + vn * (half * cross(w_sum, n) + n_dot));
   const T limit = T(p.mu_p) * fn;
-  s.sliding = update_spring_with_limit(s.ft, slip_increment, T(p.ks), limit);
+  s.sliding = update_spring_with_limit(s.ft, slip_increment, spring.k, limit);
   if constexpr (Fx::ledger) {
     out.work.tangential = -half * dot(ft_old + s.ft, slip_increment);
-    out.stored.tangential = squared_norm(s.ft) * T(law.half_inv_ks);
+    out.stored.tangential = squared_norm(s.ft) * spring.half_inv_k;
     // The paper's eq. 21, kept beside the ledger (not in it). With the elastic limit
     // delta_s^e = f_limit / k_s of this step: a step that starts at or beyond it books
     // f_limit (delta_s^2 - delta_s^1), the increment measured along the spring's stretch
@@ -175,19 +181,19 @@ template <class Fx, class T>
     const M from_limit = ft_old2 >= limit * limit;
     const T stretch =
         -dot(ft_old, slip_increment) / lane_sqrt(select(ft_old2 > zero, ft_old2, T(1.0)));
-    const T crossing = (limit * limit - ft_old2) * T(law.half_inv_ks);
+    const T crossing = (limit * limit - ft_old2) * spring.half_inv_k;
     out.tangential_limit_work =
         select(from_limit, limit * stretch, select(s.sliding, crossing, zero));
   }
 
-  // Viscous damping, only on the unload/reload branch (normal) and while sticking
-  // (tangential). The normal damper never pulls the pair together.
+  // Viscous damping where the normal model says (off the virgin branch for Walton–Braun)
+  // and while sticking (tangential). The normal damper never pulls the pair together.
   T fdn = zero;
   V3<T> fdt = V3<T>::zero();
   if constexpr (Fx::damping) {
     const T sqrt_mstar = lane_sqrt(in.mstar);
-    fdn = select(off_virgin, lane_max(-T(law.damping_n) * sqrt_mstar * vn, -fn), zero);
-    fdt = select(s.sliding, V3<T>::zero(), (-T(law.damping_t) * sqrt_mstar) * vt);
+    fdn = select(normal.damped, lane_max(-normal.damper * sqrt_mstar * vn, -fn), zero);
+    fdt = select(s.sliding, V3<T>::zero(), (-spring.damper * sqrt_mstar) * vt);
     if constexpr (Fx::ledger) {
       rotate_with_contact(s.fdt, n, spin_angle);
       out.damped_normal = half * (s.fdn_prev + fdn) * d_delta;
@@ -201,35 +207,10 @@ template <class Fx, class T>
 
   V3<T> moment = V3<T>::zero();
   if constexpr (Fx::rolling || Fx::twisting) {
-    const T rstar = in.ra * in.rb / (in.ra + in.rb);
     const V3<T> w_rel = in.wa - in.wb;
-    const T w_twist = dot(w_rel, n);
-
-    // Rolling resistance: spring on the relative rotation in the tangent plane.
-    if constexpr (Fx::rolling) {
-      rotate_with_contact(s.mr, n, spin_angle);
-      const V3<T> mr_old = s.mr;
-      const V3<T> w_roll = w_rel - w_twist * n;
-      const V3<T> roll_increment = w_roll * dt + cross(turn, w_roll) + half_dt2 * w_twist * n_dot;
-      update_spring_with_limit(s.mr, roll_increment, T(p.kr), T(p.mu_r) * rstar * fn);
-      if constexpr (Fx::ledger) {
-        out.work.rolling = -half * dot(mr_old + s.mr, roll_increment);
-        out.stored.rolling = squared_norm(s.mr) * T(law.half_inv_kr);
-      }
-      moment += s.mr;
-    }
-
-    // Twisting resistance: spring on the relative rotation about n.
-    if constexpr (Fx::twisting) {
-      const T mtw_old = s.mtw;
-      const T twist_increment = w_twist * dt - half_dt2 * dot(w_rel, n_dot);
-      update_spring_with_limit(s.mtw, twist_increment, T(p.ktw), T(p.mu_tw) * rstar * fn);
-      if constexpr (Fx::ledger) {
-        out.work.twisting = -half * (mtw_old + s.mtw) * twist_increment;
-        out.stored.twisting = s.mtw * s.mtw * T(law.half_inv_ktw);
-      }
-      moment += s.mtw * n;
-    }
+    const MomentKinematics<T> kin{n,  w_rel,    dot(w_rel, n), turn,  n_dot,
+                                  dt, half_dt2, spin_angle,    rstar, fn};
+    moment = Twisting::template evaluate<Fx>(law.twisting, kin, s, out);
   }
 
   // Torques: arm_A = -arm_a_len n, arm_B = arm_b_len n.
@@ -324,8 +305,8 @@ inline ContactState from_lanes(const StateOf<double>& s) {
 
 // One contact at a time, in the kernel's types: the same law with T = double.
 template <class Fx>
-inline void evaluate_contact(const ContactLaw& law, const PairInput& in, double dt, ContactState& s,
-                             ContactResult& out) {
+inline void evaluate_contact(const LawOf<typename Fx::Model>& law, const PairInput& in, double dt,
+                             ContactState& s, ContactResult& out) {
   const PairOf<double> pair{to_v3(in.n),  in.delta,     1.0 / (in.ra + in.rb - in.delta),
                             in.ra,        in.rb,        in.mstar,
                             to_v3(in.va), to_v3(in.vb), to_v3(in.wa),
@@ -348,7 +329,7 @@ inline void evaluate_contact(const ContactLaw& law, const PairInput& in, double 
 template <class Fx>
 inline void evaluate_contact(const ContactParams& p, const PairInput& in, double dt,
                              ContactState& s, ContactResult& out) {
-  evaluate_contact<Fx>(ContactLaw(p), in, dt, s, out);
+  evaluate_contact<Fx>(LawOf<typename Fx::Model>(p), in, dt, s, out);
 }
 
 }  // namespace gransweep

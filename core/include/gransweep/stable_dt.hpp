@@ -3,7 +3,10 @@
 // For each mode the characteristic time sqrt(inertia / stiffness) of the lightest
 // particle on that spring alone:
 //   normal      sqrt(m_min / K_u)            (unload branch, the stiffest normal slope)
+//               hertz: sqrt(m_min / k_n), k_n = 2 E* sqrt(r_min delta_lim) the tangent
+//               stiffness at the largest overlap a run accepts, delta_lim = max_overlap r_min
 //   tangential  sqrt(m_min / (3.5 K_s))      (contact-point mass of a sphere: m / (1 + m R^2 / I))
+//               mindlin: K_s -> 8 G* sqrt(r_min delta_lim)
 //   rolling     sqrt(I_min / K_r)
 //   twisting    sqrt(I_min / K_tw)
 // The stable step is the smallest of these. Velocity Verlet on one spring is stable to
@@ -16,6 +19,7 @@
 
 #include "gransweep/contact_params.hpp"
 #include "gransweep/particles.hpp"
+#include "gransweep/scene.hpp"
 
 namespace gransweep {
 
@@ -30,6 +34,9 @@ struct StableStep {
   std::vector<ModeTime> modes;  // every acting mode, for the log
 };
 
-StableStep estimate_stable_step(const ContactParams& contact, const Particles& particles);
+// max_overlap: numerics.max_overlap, the overlap / smaller radius beyond which a run stops
+// (read by the models whose stiffness grows with the overlap).
+StableStep estimate_stable_step(const ContactParams& contact, const Particles& particles,
+                                double max_overlap = Numerics{}.max_overlap);
 
 }  // namespace gransweep

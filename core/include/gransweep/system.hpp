@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -124,6 +125,14 @@ class System {
   // Pairs (i < j) in contact (overlap > 0) at the current positions.
   std::vector<std::pair<int, int>> touching_pairs() const;
   std::size_t touching_count() const;
+
+  // The contact kernels of one composition of contact models, one per combination of
+  // effects (system_contacts_impl.hpp); instantiated for the compositions the build
+  // compiles (compiled_contact_models.hpp).
+  static constexpr std::size_t kKernelVariants = 32;
+  using KernelTable = std::array<void (System::*)(double), kKernelVariants>;
+  template <class Model>
+  static KernelTable kernels_of();
 
  private:
   template <class Fx, bool kVirial>

@@ -1,0 +1,73 @@
+// Rolling and twisting resistance as one moment with one cap: paper eq. 15 read
+// literally (docs/physics.md, section 1.5). The moment M = M_r + M_tw n has its rolling
+// part in the tangent plane and its twisting part along n, each loaded by its own
+// stiffness, and the whole vector is capped:
+//
+//   M_r -= K_r (rolling increment),  M_tw -= K_tw (twisting increment),
+//   |M| = sqrt(|M_r|^2 + M_tw^2) <= mu_r R* f_n,  else M := mu_r R* f_n M / |M|
+//
+// mu_tw has no meaning here. Stored energies |M_r|^2 / (2 K_r) (rolling mode) and
+// M_tw^2 / (2 K_tw) (twisting mode), so each mode's dissipation is its work minus the
+// change of its own stored energy, as with separate springs. Units: N m/rad, N m.
+#pragma once
+
+#include <string_view>
+
+#include "gransweep/contact_models/moment_kinematics.hpp"
+#include "gransweep/contact_params.hpp"
+#include "gransweep/objective_rotation.hpp"
+
+namespace gransweep {
+
+struct MomentCoupled {
+  static constexpr std::string_view name = "coupled";
+
+  static constexpr bool one_spring = true;  // rolling and twisting act together
+
+  struct Constants {
+    explicit Constants(const ContactParams& p)
+        : kr(p.kr),
+          ktw(p.ktw),
+          mu_r(p.mu_r),
+          half_inv_kr(p.kr > 0 ? 0.5 / p.kr : 0.0),
+          half_inv_ktw(p.ktw > 0 ? 0.5 / p.ktw : 0.0) {}
+    double kr, ktw, mu_r, half_inv_kr, half_inv_ktw;
+  };
+
+  // One spring: both parts act, or neither (the cap is mu_r R* f_n for both).
+  static bool rolling_acts(const ContactParams& p) { return (p.kr > 0 || p.ktw > 0) && p.mu_r > 0; }
+  static bool twisting_acts(const ContactParams& p) { return rolling_acts(p); }
+
+  template <class Fx, class T, class State, class Result>
+  [[gnu::always_inline]] static V3<T> evaluate(const Constants& c, const MomentKinematics<T>& k,
+                                               State& s, Result& out) {
+    static_assert(Fx::rolling == Fx::twisting, "the coupled moment is one spring");
+    if constexpr (!Fx::rolling) {
+      return V3<T>::zero();
+    } else {
+      const T half(0.5);
+      rotate_with_contact(s.mr, k.n, k.spin_angle);
+      const V3<T> mr_old = s.mr;
+      const T mtw_old = s.mtw;
+      const V3<T> roll_increment = rolling_increment(k);
+      const T twist_increment = twisting_increment(k);
+      s.mr -= T(c.kr) * roll_increment;
+      s.mtw -= T(c.ktw) * twist_increment;
+      const T limit = T(c.mu_r) * k.rstar * k.fn;
+      const T norm2 = squared_norm(s.mr) + s.mtw * s.mtw;
+      const MaskOf<T> slides = norm2 > limit * limit;
+      const T scale = limit / lane_sqrt(select(slides, norm2, T(1.0)));
+      s.mr = select(slides, s.mr * scale, s.mr);
+      s.mtw = select(slides, s.mtw * scale, s.mtw);
+      if constexpr (Fx::ledger) {
+        out.work.rolling = -half * dot(mr_old + s.mr, roll_increment);
+        out.stored.rolling = squared_norm(s.mr) * T(c.half_inv_kr);
+        out.work.twisting = -half * (mtw_old + s.mtw) * twist_increment;
+        out.stored.twisting = s.mtw * s.mtw * T(c.half_inv_ktw);
+      }
+      return s.mr + s.mtw * k.n;
+    }
+  }
+};
+
+}  // namespace gransweep

@@ -1,0 +1,375 @@
+// The contact sub-models beyond the paper's (docs/physics.md, section 1): Hertz against
+// Hertz theory, Mindlin's stiffness and load history, the coupled rolling-twisting cap,
+// no energy from nothing in oblique spinning impacts, and how scenes choose the models.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "gransweep/compiled_contact_models.hpp"
+#include "gransweep/contact_law.hpp"
+#include "gransweep/embedded_schemas.hpp"
+#include "gransweep/errors.hpp"
+#include "gransweep/scene.hpp"
+#include "gransweep/stable_dt.hpp"
+#include "test_support.hpp"
+
+namespace gransweep::testing {
+namespace {
+
+using Json = nlohmann::json;
+using HertzMindlin = Composition<NormalHertz, TangentialMindlin, MomentSeparate>;
+using HertzLinear = Composition<NormalHertz, TangentialLinear, MomentSeparate>;
+using Coupled = Composition<NormalWaltonBraun, TangentialLinear, MomentCoupled>;
+
+constexpr double kE = 7.0e10, kNu = 0.25;  // glass-like
+
+ContactParams hertz_params(double damping = 0.0) {
+  ContactParams c;
+  c.normal_model = NormalModels::index_of("hertz");
+  c.tangential_model = TangentialModels::index_of("mindlin");
+  c.youngs_modulus = kE;
+  c.poisson_ratio = kNu;
+  c.damping = damping;
+  c.mu_p = 0.0;
+  c.mu_r = c.mu_tw = 0.0;
+  return c;
+}
+
+// The schema's enums list exactly the registry's names, in its order (default first).
+template <class List>
+void expect_schema_lists(const char* key) {
+  const Json schema = Json::parse(schemas::kSceneSchema);
+  const Json& e = schema["properties"]["contact"]["properties"][key]["enum"];
+  ASSERT_EQ(e.size(), List::size) << key;
+  for (std::size_t i = 0; i < List::size; ++i) EXPECT_EQ(e[i], std::string(List::names[i]));
+}
+
+TEST(ContactModels, SchemaEnumsAreTheRegistrysNames) {
+  expect_schema_lists<NormalModels>("normal");
+  expect_schema_lists<TangentialModels>("tangential");
+  expect_schema_lists<TwistingModels>("twisting");
+}
+
+// int_0^1 dx / sqrt(1 - x^(5/2)), the Hertz contact-time integral: t_c = 2 I delta_max / v.
+// With x = 1 - u^2 the integrand is regular; Simpson on u in [0, 1].
+double hertz_time_integral() {
+  const int n = 20000;
+  auto f = [](double u) {
+    if (u == 0) return 2.0 / std::sqrt(2.5);
+    return 2 * u / std::sqrt(1 - std::pow(1 - u * u, 2.5));
+  };
+  double sum = f(0) + f(1);
+  for (int k = 1; k < n; ++k) sum += (k % 2 ? 4 : 2) * f(static_cast<double>(k) / n);
+  return sum / (3.0 * n);
+}
+
+struct HertzImpact {
+  double restitution, max_overlap, duration, approach_energy, dissipated_normal;
+};
+
+// Two equal spheres head-on at relative speed 2 v, stepped at t_c / 4000.
+HertzImpact hertz_head_on(double v, double damping) {
+  const double r = 100e-6;
+  const ContactParams c = hertz_params(damping);
+  const double mstar = mass_of(r) / 2, rstar = r / 2, e_star = c.e_star();
+  const double delta_max = std::pow(15 * mstar * 4 * v * v / (16 * e_star * std::sqrt(rstar)), 0.4);
+  const double t_c = 2 * hertz_time_integral() * delta_max / (2 * v);  // Hertz theory
+  Box box;
+  box.size = Vec3(4e-3, 4e-3, 4e-3);
+  Particles p;
+  const double gap = 0.01 * r;
+  p.add(Vec3(2e-3 - r - gap / 2, 2e-3, 2e-3), Vec3(v, 0, 0), Vec3::Zero(), r, kDensity);
+  p.add(Vec3(2e-3 + r + gap / 2, 2e-3, 2e-3), Vec3(-v, 0, 0), Vec3::Zero(), r, kDensity);
+  const double dt = t_c / 4000;
+  System s(box, p, c, SystemConfig{dt, 0.4 * r, 0.5});
+  HertzImpact out{0, 0, 0, s.ledger().kinetic(), 0};
+  int touching_steps = 0;
+  bool touched = false;
+  for (int i = 0; i < 1000000; ++i) {
+    s.step();
+    const double overlap = 2 * r - (s.particles().x[1] - s.particles().x[0]).norm();
+    out.max_overlap = std::max(out.max_overlap, overlap);
+    touching_steps += s.touching_count() > 0 ? 1 : 0;
+    touched = touched || s.touching_count() > 0;
+    if (touched && s.touching_count() == 0) break;
+  }
+  out.duration = touching_steps * dt;
+  out.restitution = (s.particles().v[1][0] - s.particles().v[0][0]) / (2 * v);
+  out.dissipated_normal = s.ledger().dissipated().normal;
+  return out;
+}
+
+TEST(Hertz, HeadOnMatchesHertzTheory) {
+  for (double v : {0.1, 1.0}) {
+    SCOPED_TRACE(v);
+    const double r = 100e-6;
+    const ContactParams c = hertz_params();
+    const double mstar = mass_of(r) / 2, rstar = r / 2;
+    const double delta_max =
+        std::pow(15 * mstar * 4 * v * v / (16 * c.e_star() * std::sqrt(rstar)), 0.4);
+    const double t_c = 2 * hertz_time_integral() * delta_max / (2 * v);
+    const HertzImpact o = hertz_head_on(v, 0.0);
+    EXPECT_NEAR(o.restitution, 1.0, 1e-4);
+    EXPECT_NEAR(o.max_overlap / delta_max, 1.0, 0.01);
+    EXPECT_NEAR(o.duration / t_c, 1.0, 0.01);
+    // Elastic: the ledger's normal dissipation is the trapezoid rule's error only.
+    EXPECT_LT(std::abs(o.dissipated_normal), 1e-6 * o.approach_energy);
+  }
+}
+
+// The damper with the tangent stiffness (c_n proportional to delta^(1/4)) gives a
+// restitution that does not depend on the impact speed.
+TEST(Hertz, DampedRestitutionDoesNotDependOnSpeed) {
+  const HertzImpact slow = hertz_head_on(0.05, 0.2), fast = hertz_head_on(2.0, 0.2);
+  EXPECT_LT(slow.restitution, 0.9);
+  EXPECT_GT(slow.restitution, 0.3);
+  EXPECT_NEAR(fast.restitution / slow.restitution, 1.0, 0.002);
+}
+
+TEST(Hertz, StableStepUsesTheStiffnessAtTheLargestAcceptedOverlap) {
+  Particles p;
+  const double r = 50e-6;
+  p.add(Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), r, kDensity);
+  const ContactParams c = hertz_params();
+  for (double max_overlap : {0.5, 0.05}) {
+    const StableStep s = estimate_stable_step(c, p, max_overlap);
+    const double k = 2 * c.e_star() * std::sqrt(r * max_overlap * r);
+    ASSERT_FALSE(s.modes.empty());
+    EXPECT_EQ(s.modes[0].mode, "normal");
+    EXPECT_DOUBLE_EQ(s.modes[0].seconds, std::sqrt(mass_of(r) / k));
+  }
+}
+
+// One step of tangential motion at fixed overlap: F_t = 8 G* sqrt(R* delta) times the
+// displacement (no rotation, no normal motion: the increment is v_t dt exactly).
+TEST(Mindlin, TangentialStiffnessFollowsTheContactRadius) {
+  ContactParams c = hertz_params();
+  c.mu_p = 10.0;  // far from sliding
+  const double r = 100e-6, dt = 1e-9, vt = 1e-3;
+  for (double delta : {1e-8, 1e-7, 1e-6}) {
+    SCOPED_TRACE(delta);
+    PairInput in{Vec3(1, 0, 0), delta,        r,           r, 0.0, Vec3(0, vt, 0),
+                 Vec3::Zero(),  Vec3::Zero(), Vec3::Zero()};
+    ContactState s;
+    s.touching = true;
+    s.delta_prev = delta;
+    ContactResult out;
+    evaluate_contact<Effects<false, false, false, true, HertzMindlin>>(c, in, dt, s, out);
+    const double k = 8 * c.g_star() * std::sqrt(r / 2 * delta);
+    EXPECT_NEAR(-s.ft[1] / (vt * dt), k, 1e-9 * k);
+    EXPECT_NEAR(out.stored.tangential, s.ft.squaredNorm() / (2 * k), 1e-9 * out.stored.tangential);
+    // Normal: Hertz.
+    EXPECT_NEAR(s.fn_prev, 4.0 / 3.0 * c.e_star() * std::sqrt(r / 2) * std::pow(delta, 1.5),
+                1e-9 * s.fn_prev);
+  }
+}
+
+// As the contact unloads the force scales with the contact radius, so the stored energy
+// |F_t|^2 / (2 k_t) falls with it (it would grow, from nothing, if F_t were kept). A
+// reloading contact keeps its force.
+TEST(Mindlin, ShrinkingContactRescalesTheForce) {
+  ContactParams c = hertz_params();
+  c.mu_p = 10.0;
+  const double r = 100e-6, dt = 1e-9;
+  const Vec3 n(1, 0, 0);
+  PairInput load{n, 1e-6, r, r, 0.0, Vec3(0, 1e-3, 0), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  ContactState s;
+  s.touching = true;
+  s.delta_prev = 1e-6;
+  ContactResult out;
+  using Fx = Effects<false, false, false, true, HertzMindlin>;
+  evaluate_contact<Fx>(c, load, dt, s, out);
+  const Vec3 loaded = s.ft;
+  const double stored_before = out.stored.tangential;
+  PairInput unload = load;
+  unload.delta = 0.25e-6;
+  unload.va = Vec3::Zero();
+  evaluate_contact<Fx>(c, unload, dt, s, out);
+  EXPECT_NEAR(s.ft.norm() / loaded.norm(), std::sqrt(0.25), 1e-12);
+  EXPECT_LT(out.stored.tangential, stored_before);
+  EXPECT_GE(out.stored.tangential, 0.0);
+  const Vec3 unloaded = s.ft;
+  PairInput reload = unload;
+  reload.delta = 1e-6;
+  evaluate_contact<Fx>(c, reload, dt, s, out);
+  EXPECT_NEAR((s.ft - unloaded).norm(), 0.0, 1e-15);
+}
+
+// Large rolling and twisting rotations together: the coupled moment is capped as one
+// vector at mu_r R* f_n; separate springs hold up to the cap each.
+TEST(CoupledTwisting, OneCapHoldsRollingAndTwistingTogether) {
+  ContactParams c;  // Walton–Braun, linear
+  c.mu_r = c.mu_tw = 0.3;
+  const double r = 100e-6, dt = 1e-7, delta = 1e-6;
+  const Vec3 n(1, 0, 0);
+  // w_A - w_B with a rolling (y) and a twisting (x) part, large enough to reach the caps.
+  PairInput in{n, delta, r, r, 0.0, Vec3::Zero(), Vec3::Zero(), Vec3(5e3, 5e3, 0), Vec3::Zero()};
+  const auto moment_after = [&](auto fx) {
+    using Fx = decltype(fx);
+    ContactState s;
+    s.touching = true;
+    s.delta_prev = s.delta_max = delta;
+    ContactResult out;
+    for (int k = 0; k < 50; ++k) evaluate_contact<Fx>(c, in, dt, s, out);
+    return std::pair{s, out};
+  };
+  const double cap = 0.3 * (r / 2) * (c.kn * delta);
+  const auto [coupled, coupled_out] = moment_after(Effects<true, true, false, true, Coupled>{});
+  const double m_coupled = std::hypot(coupled.mr.norm(), coupled.mtw);
+  EXPECT_NEAR(m_coupled, cap, 1e-12 * cap);
+  EXPECT_GT(std::abs(coupled.mtw), 0.5 * cap);  // both parts carry load
+  EXPECT_GT(coupled.mr.norm(), 0.5 * cap);
+  const auto [separate, separate_out] = moment_after(Effects<true, true, false, true>{});
+  EXPECT_NEAR(separate.mr.norm(), cap, 1e-12 * cap);
+  EXPECT_NEAR(std::abs(separate.mtw), cap, 1e-12 * cap);
+  // Each mode books its own stored energy in both readings.
+  EXPECT_NEAR(coupled_out.stored.twisting, coupled.mtw * coupled.mtw / (2 * c.ktw),
+              1e-12 * cap * cap / c.ktw);
+}
+
+struct Oblique {
+  double kinetic_before, kinetic_after, stored_after;
+  ModeEnergies dissipated;
+  double balance_error;
+};
+
+// Sphere A hits a resting sphere B at `angle` from the line of centres, both spinning.
+Oblique oblique_impact(const ContactParams& c, double angle_deg) {
+  const double r = 100e-6, v = 0.5, angle = angle_deg * M_PI / 180;
+  Box box;
+  box.size = Vec3(4e-3, 4e-3, 4e-3);
+  Particles p;
+  // A aims at B's centre offset so the contact normal is along x when they touch.
+  const double d = 2 * r * 1.001;
+  p.add(Vec3(2e-3 - d, 2e-3, 2e-3), Vec3(v * std::cos(angle), v * std::sin(angle), 0),
+        Vec3(3e3, -2e3, 4e3), r, kDensity);
+  p.add(Vec3(2e-3, 2e-3, 2e-3), Vec3::Zero(), Vec3(-1e3, 2e3, -5e3), r, kDensity);
+  const double dt = 0.02 * estimate_stable_step(c, p, 0.5).dt;
+  System s(box, p, c, SystemConfig{dt, 0.4 * r, 0.5});
+  Oblique o{s.ledger().kinetic(), 0, 0, {}, 0};
+  bool touched = false;
+  for (int i = 0; i < 2000000; ++i) {
+    s.step();
+    touched = touched || s.touching_count() > 0;
+    if (touched && s.touching_count() == 0) break;
+  }
+  EXPECT_TRUE(touched);
+  o.kinetic_after = s.ledger().kinetic();
+  o.stored_after = s.ledger().stored.total();
+  o.dissipated = s.ledger().dissipated();
+  o.balance_error = s.ledger().balance_error();
+  return o;
+}
+
+TEST(ContactModels, NoModeCreatesEnergyInSpinningObliqueImpacts) {
+  std::vector<std::pair<std::string, ContactParams>> models;
+  ContactParams wb;
+  wb.damping = 0;
+  wb.mu_p = 0.4, wb.mu_r = wb.mu_tw = 0.2;
+  models.push_back({"walton_braun/linear/separate", wb});
+  ContactParams coupled = wb;
+  coupled.twisting_model = TwistingModels::index_of("coupled");
+  models.push_back({"walton_braun/linear/coupled", coupled});
+  ContactParams hm = hertz_params();
+  hm.mu_p = 0.4, hm.mu_r = hm.mu_tw = 0.2;
+  hm.kr = hm.ktw = 1e-6;
+  models.push_back({"hertz/mindlin/separate", hm});
+  ContactParams hmc = hm;
+  hmc.twisting_model = TwistingModels::index_of("coupled");
+  models.push_back({"hertz/mindlin/coupled", hmc});
+  ContactParams hl = hm;
+  hl.tangential_model = TangentialModels::index_of("linear");
+  hl.ks = 1e5;
+  models.push_back({"hertz/linear/separate", hl});
+  for (const auto& [name, c] : models) {
+    for (double angle : {10.0, 30.0, 45.0, 60.0, 85.0}) {
+      SCOPED_TRACE(name + " at " + std::to_string(angle) + " degrees");
+      const Oblique o = oblique_impact(c, angle);
+      const double tol = 1e-6 * o.kinetic_before;
+      EXPECT_LE(o.kinetic_after + o.stored_after, o.kinetic_before + tol);
+      EXPECT_GE(o.dissipated.normal, -tol);
+      EXPECT_GE(o.dissipated.tangential, -tol);
+      EXPECT_GE(o.dissipated.rolling, -tol);
+      EXPECT_GE(o.dissipated.twisting, -tol);
+      EXPECT_LT(o.balance_error, 1e-4);
+    }
+  }
+}
+
+// How a scene chooses: by name, with the parameters the models read, and no others.
+Json free_scene(const Json& contact) {
+  return {{"kind", "free"},
+          {"box", {{"size", {0.01, 0.01, 0.01}}}},
+          {"contact", contact},
+          {"particles",
+           {{{"x", {0.002, 0.005, 0.005}}, {"r", 0.001}, {"v", {0.1, 0, 0}}},
+            {{"x", {0.0045, 0.005, 0.005}}, {"r", 0.001}}}},
+          {"time", {{"duration", 1e-4}}}};
+}
+
+std::vector<std::string> load_errors(const Json& doc) {
+  try {
+    load_scene_text(doc.dump());
+  } catch (const InvalidInput& e) {
+    return e.errors();
+  }
+  return {};
+}
+
+TEST(ContactModels, ScenesNameTheirModelsAndOnlyTheParametersTheyRead) {
+  const Json hertz = {{"normal", "hertz"}, {"youngs_modulus", 7e10}, {"poisson_ratio", 0.25}};
+  EXPECT_TRUE(load_errors(free_scene(hertz)).empty());
+  const Scene s = load_scene_text(free_scene(hertz).dump());
+  EXPECT_EQ(s.contact.normal_model, NormalModels::index_of("hertz"));
+  EXPECT_EQ(s.contact.youngs_modulus, 7e10);
+
+  Json with_kn = hertz;
+  with_kn["kn"] = 1e4;
+  auto errors = load_errors(free_scene(with_kn));
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].rfind("/contact/kn: has no meaning with /contact/normal \"hertz\"", 0), 0u)
+      << errors[0];
+
+  errors = load_errors(free_scene({{"tangential", "mindlin"}, {"ks", 100}}));
+  ASSERT_EQ(errors.size(), 3u);  // ks refused, E and nu required
+  EXPECT_EQ(errors[0].rfind("/contact/ks: has no meaning", 0), 0u) << errors[0];
+  EXPECT_EQ(errors[1].rfind("/contact/youngs_modulus: required", 0), 0u) << errors[1];
+  EXPECT_EQ(errors[2].rfind("/contact/poisson_ratio: required", 0), 0u) << errors[2];
+
+  errors = load_errors(free_scene({{"twisting", "coupled"}, {"mu_tw", 0.1}}));
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].rfind("/contact/mu_tw: has no meaning", 0), 0u) << errors[0];
+
+  errors = load_errors(free_scene({{"youngs_modulus", 7e10}}));
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].rfind("/contact/youngs_modulus: is only read by", 0), 0u) << errors[0];
+
+  errors = load_errors(
+      free_scene({{"normal", "hertz"}, {"youngs_modulus", 0}, {"poisson_ratio", 0.25}}));
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].rfind("/contact/youngs_modulus", 0), 0u) << errors[0];
+}
+
+// A composition the build does not compile is refused at load, naming the CMake entry.
+TEST(ContactModels, UncompiledCompositionIsRefusedWithHowToEnableIt) {
+  ContactParams c;
+  c.tangential_model = TangentialModels::index_of("mindlin");
+  c.twisting_model = TwistingModels::index_of("coupled");
+  if (compiled_contact_kernels(c) != nullptr) GTEST_SKIP() << "this build compiles it";
+  const auto errors = load_errors(free_scene({{"tangential", "mindlin"},
+                                              {"twisting", "coupled"},
+                                              {"youngs_modulus", 7e10},
+                                              {"poisson_ratio", 0.25}}));
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("/contact/normal: contact models walton_braun/mindlin/coupled"),
+            std::string::npos)
+      << errors[0];
+  EXPECT_NE(errors[0].find("-DGRANSWEEP_CONTACT_MODELS="), std::string::npos) << errors[0];
+  // The default composition is always compiled.
+  EXPECT_NE(compiled_contact_kernels(ContactParams{}), nullptr);
+}
+
+}  // namespace
+}  // namespace gransweep::testing
