@@ -292,13 +292,20 @@ void write_ledger(const H5::Group& g, const EnergyLedger& l) {
   for_each_ledger_field(
       l, [&](const char* n, const double& v, bool) { write_attr(g, n, &v); },
       [&](const char* n, const ModeEnergies& m) {
-        const double v[4] = {m.normal, m.tangential, m.rolling, m.twisting};
-        write_attr(g, n, v, 4);
+        double v[kModeCount];
+        for (std::size_t k = 0; k < kModeCount; ++k) v[k] = m[k];
+        write_attr(g, n, v, kModeCount);
       });
-  write_attr_string(g, "mode_order", "normal tangential rolling twisting");
+  write_attr_string(g, "mode_order", energy_mode_names());
 }
 
 EnergyLedger read_ledger(const H5::Group& g) {
+  // The per-mode attributes hold the modes of the build that wrote them.
+  if (const std::string found = read_attr_string(g, "mode_order"); found != energy_mode_names()) {
+    throw std::runtime_error("attribute " + g.getObjName() + "@mode_order: \"" + found +
+                             "\", where this build's energy modes are \"" + energy_mode_names() +
+                             "\"");
+  }
   EnergyLedger l;
   for_each_ledger_field(
       l,
@@ -307,9 +314,9 @@ EnergyLedger read_ledger(const H5::Group& g) {
         read_attr(g, n, &v);
       },
       [&](const char* n, ModeEnergies& m) {
-        double v[4];
-        read_attr(g, n, v, 4);
-        m = {v[0], v[1], v[2], v[3]};
+        double v[kModeCount];
+        read_attr(g, n, v, kModeCount);
+        for (std::size_t k = 0; k < kModeCount; ++k) m[k] = v[k];
       });
   return l;
 }

@@ -108,7 +108,8 @@ Specimen read_specimen_input(const std::string& path) {
 // scenes differing in the shear phase (mu_p, mu_r, velocity) prepare the very same
 // specimen.
 double preparation_dt(const Scene& scene, const Particles& probe) {
-  const StableStep s = estimate_stable_step(preparation_contact(scene), probe, scene.numerics.max_overlap);
+  const StableStep s =
+      estimate_stable_step(preparation_contact(scene), probe, scene.numerics.max_overlap);
   return scene.time.dt ? std::min(*scene.time.dt, s.dt) : scene.time.dt_safety * s.dt;
 }
 
@@ -387,6 +388,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
                 {"h0_m", drv.driver().h0},
                 {"area_m2", sys->box().size[0] * sys->box().size[2]},
                 {"dt_s", dt},
+                {"energy_modes", energy_mode_names()},
                 {"code_version", provenance_json()["code_version"]}});
 
   nlohmann::json summary = out.statistics(scene, drv.driver().h0, drv.amplitude());

@@ -12,13 +12,14 @@ namespace gransweep {
 namespace {
 
 struct ColumnDoc {
-  const char* name;
+  std::string name;
   const char* unit;
-  const char* description;
+  std::string description;
 };
 
-// The series.h5 layout: one dataset per entry, in this order.
-const ColumnDoc kColumns[] = {
+// The series.h5 layout: one dataset per entry, in this order: these, then the per-mode
+// columns of energy_modes.hpp (stored_<mode>, then dissipated_<mode>), then kColumnsAfter.
+const ColumnDoc kColumnsBefore[] = {
     {"step", "1", "shear steps at the end of the interval"},
     {"time", "s", "shear time at the end of the interval"},
     {"strain", "1", "shear strain u / h0 of the top platen (signed)"},
@@ -33,14 +34,8 @@ const ColumnDoc kColumns[] = {
     {"mu_d", "1", "dilatancy -dh / |du| (negative while dilating)"},
     {"work_in", "J", "boundary work, cumulative"},
     {"kinetic", "J", "kinetic energy of the free particles"},
-    {"stored_normal", "J", "stored normal spring energy"},
-    {"stored_tangential", "J", "stored tangential spring energy"},
-    {"stored_rolling", "J", "stored rolling spring energy"},
-    {"stored_twisting", "J", "stored twisting spring energy"},
-    {"dissipated_normal", "J", "dissipated by the normal hysteresis, cumulative"},
-    {"dissipated_tangential", "J", "dissipated by sliding, cumulative"},
-    {"dissipated_rolling", "J", "dissipated by rolling, cumulative"},
-    {"dissipated_twisting", "J", "dissipated by twisting, cumulative"},
+};
+const ColumnDoc kColumnsAfter[] = {
     {"damped_normal", "J", "taken by the normal damper, cumulative"},
     {"damped_tangential", "J", "taken by the tangential damper, cumulative"},
     {"normal_loading_work", "J",
@@ -62,6 +57,27 @@ const ColumnDoc kColumns[] = {
      "particle there is a rattler (no backbone), which the window mean leaves out"},
     {"rattler_fraction", "1", "fraction of the central half's free particles that are rattlers"},
 };
+
+const std::vector<ColumnDoc>& columns_table() {
+  static const std::vector<ColumnDoc> table = [] {
+    std::vector<ColumnDoc> t(std::begin(kColumnsBefore), std::end(kColumnsBefore));
+    for (const EnergyMode& m : kEnergyModes)
+      t.push_back(
+          {"stored_" + std::string(m.name), "J", "stored " + std::string(m.spring) + " energy"});
+    for (const EnergyMode& m : kEnergyModes) {
+      t.push_back({"dissipated_" + std::string(m.name), "J",
+                   "dissipated by " + std::string(m.dissipation) + ", cumulative"});
+    }
+    t.insert(t.end(), std::begin(kColumnsAfter), std::end(kColumnsAfter));
+    return t;
+  }();
+  return table;
+}
+
+// The column of a per-mode series: "stored_" or "dissipated_" + the mode's name.
+std::string mode_column(const char* prefix, const EnergyMode& m) {
+  return prefix + std::string(m.name);
+}
 
 double mean_of(const std::vector<double>& v, std::size_t lo, std::size_t hi) {
   double s = 0;
@@ -101,47 +117,26 @@ std::string sem_warning(const std::string& key, const MeanError& e) {
 void ShearSeries::append(const ShearSample& s) {
   const EnergyLedger& L = s.ledger;
   const ModeEnergies D = L.dissipated();
-  const double values[] = {s.step,
-                           s.time,
-                           s.strain,
-                           s.travelled_strain,
-                           s.height,
-                           s.tau,
-                           s.sigma_n,
-                           s.mu_s,
-                           s.mu_s_eff,
-                           s.mu_e,
-                           s.mu_stored,
-                           s.mu_d,
-                           L.work_in,
-                           L.kinetic(),
-                           L.stored.normal,
-                           L.stored.tangential,
-                           L.stored.rolling,
-                           L.stored.twisting,
-                           D.normal,
-                           D.tangential,
-                           D.rolling,
-                           D.twisting,
-                           L.damped_normal,
-                           L.damped_tangential,
-                           L.normal_loading_work,
-                           L.tangential_limit_work,
-                           L.residual(),
-                           s.coordination,
-                           s.sliding_fraction,
-                           s.inertial_number,
-                           s.solid_fraction,
-                           s.coordination_backbone,
-                           s.rattler_fraction};
-  static_assert(std::size(values) == std::size(kColumns));
-  for (std::size_t k = 0; k < std::size(kColumns); ++k)
-    data_[kColumns[k].name].push_back(values[k]);
+  const double before[] = {s.step,      s.time,    s.strain,  s.travelled_strain, s.height,
+                           s.tau,       s.sigma_n, s.mu_s,    s.mu_s_eff,         s.mu_e,
+                           s.mu_stored, s.mu_d,    L.work_in, L.kinetic()};
+  const double after[] = {L.damped_normal,         L.damped_tangential, L.normal_loading_work,
+                          L.tangential_limit_work, L.residual(),        s.coordination,
+                          s.sliding_fraction,      s.inertial_number,   s.solid_fraction,
+                          s.coordination_backbone, s.rattler_fraction};
+  static_assert(std::size(before) == std::size(kColumnsBefore));
+  static_assert(std::size(after) == std::size(kColumnsAfter));
+  const auto& table = columns_table();
+  std::size_t c = 0;
+  for (double v : before) data_[table[c++].name].push_back(v);
+  for (std::size_t k = 0; k < kModeCount; ++k) data_[table[c++].name].push_back(L.stored[k]);
+  for (std::size_t k = 0; k < kModeCount; ++k) data_[table[c++].name].push_back(D[k]);
+  for (double v : after) data_[table[c++].name].push_back(v);
 }
 
 std::vector<SeriesColumn> ShearSeries::columns() const {
   std::vector<SeriesColumn> out;
-  for (const auto& c : kColumns) {
+  for (const auto& c : columns_table()) {
     auto it = data_.find(c.name);
     out.push_back(
         {c.name, c.unit, c.description, it == data_.end() ? std::vector<double>{} : it->second});
@@ -151,7 +146,7 @@ std::vector<SeriesColumn> ShearSeries::columns() const {
 
 ShearSeries ShearSeries::from_arrays(const std::map<std::string, std::vector<double>>& arrays) {
   ShearSeries s;
-  for (const auto& c : kColumns) {
+  for (const auto& c : columns_table()) {
     auto it = arrays.find(c.name);
     if (it != arrays.end()) s.data_[c.name] = it->second;
   }
@@ -253,38 +248,44 @@ nlohmann::json ShearSeries::statistics(const Scene& scene, double h0, double amp
   }
 
   // Energy split over the window: dissipated + damped per mode, over the total.
-  auto increment = [&](const char* name) {
+  auto increment = [&](const std::string& name) {
     const auto& v = data_.at(name);
     return v[hi - 1] - (lo == 0 ? 0.0 : v[lo - 1]);
   };
-  const double dn = increment("dissipated_normal") + increment("damped_normal");
-  const double dt_ = increment("dissipated_tangential") + increment("damped_tangential");
-  const double dr = increment("dissipated_rolling"), dtw = increment("dissipated_twisting");
+  // Each mode's dissipation over the window, plus what its damper took (normal and
+  // tangential have one).
+  ModeEnergies taken;
+  for (std::size_t k = 0; k < kModeCount; ++k) {
+    taken[k] = increment(mode_column("dissipated_", kEnergyModes[k]));
+    if (const std::string damper = mode_column("damped_", kEnergyModes[k]); data_.count(damper))
+      taken[k] += increment(damper);
+  }
   const double damped = increment("damped_normal") + increment("damped_tangential");
   // Each mode's share of the total; all zero when nothing was dissipated.
-  auto split = [&](double normal, double tangential, double rolling, double twisting) {
-    const double total = normal + tangential + rolling + twisting;
-    auto share = [&](double x) { return total > 0 ? x / total : 0.0; };
-    return nlohmann::json{{"normal", share(normal)},
-                          {"tangential", share(tangential)},
-                          {"rolling", share(rolling)},
-                          {"twisting", share(twisting)}};
+  auto split = [&](const ModeEnergies& e) {
+    const double total = e.total();
+    nlohmann::json out = nlohmann::json::object();
+    for (std::size_t k = 0; k < kModeCount; ++k)
+      out[std::string(kEnergyModes[k].name)] = total > 0 ? e[k] / total : 0.0;
+    return out;
   };
-  out["energy_fraction"] = split(dn, dt_, dr, dtw);
-  const double total = dn + dt_ + dr + dtw;
+  out["energy_fraction"] = split(taken);
+  const double total = taken.total();
   out["damping_fraction"] = total > 0 ? damped / total : 0.0;
   // The same split with the paper's eq. 20 accounting of the normal mode: every loading
   // increment of the normal spring counted as dissipated (plus the normal damper).
   const double paper_normal = increment("normal_loading_work") + increment("damped_normal");
-  out["energy_fraction_eq20"] = split(paper_normal, dt_, dr, dtw);
+  ModeEnergies eq20 = taken;
+  eq20.normal = paper_normal;
+  out["energy_fraction_eq20"] = split(eq20);
   // And with all three of the paper's equations read literally: eq. 21 for the tangential
   // mode (plus its damper), and eq. 22, moment times rotation, for rolling and twisting,
   // which is the whole work on those springs (dissipated + stored increase).
-  const double roll_work = dr + increment("stored_rolling");
-  const double twist_work = dtw + increment("stored_twisting");
-  out["energy_fraction_eq20_22"] =
-      split(paper_normal, increment("tangential_limit_work") + increment("damped_tangential"),
-            roll_work, twist_work);
+  ModeEnergies eq20_22 = eq20;
+  eq20_22.tangential = increment("tangential_limit_work") + increment("damped_tangential");
+  eq20_22.rolling = taken.rolling + increment("stored_rolling");
+  eq20_22.twisting = taken.twisting + increment("stored_twisting");
+  out["energy_fraction_eq20_22"] = split(eq20_22);
 
   // Peak slip friction over the whole run.
   const auto& mu = data_.at("mu_s_eff");
@@ -308,8 +309,10 @@ nlohmann::json ShearSeries::statistics(const Scene& scene, double h0, double amp
       while (last < n && travelled[last] <= (c + 1) * cycle * (1 + 1e-9) + 1.5 * per_step) ++last;
       if (last == first) break;
       double dissipated = 0;
-      for (const char* name : {"dissipated_normal", "dissipated_tangential", "dissipated_rolling",
-                               "dissipated_twisting", "damped_normal", "damped_tangential"}) {
+      std::vector<std::string> names;
+      for (const EnergyMode& m : kEnergyModes) names.push_back(mode_column("dissipated_", m));
+      for (const char* name : {"damped_normal", "damped_tangential"}) names.push_back(name);
+      for (const std::string& name : names) {
         const auto& v = data_.at(name);
         dissipated += v[last - 1] - (first == 0 ? 0.0 : v[first - 1]);
       }

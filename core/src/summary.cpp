@@ -15,10 +15,9 @@ namespace gransweep {
 namespace {
 
 nlohmann::json modes_json(const ModeEnergies& e) {
-  return {{"normal", e.normal},
-          {"tangential", e.tangential},
-          {"rolling", e.rolling},
-          {"twisting", e.twisting}};
+  nlohmann::json out = nlohmann::json::object();
+  for (std::size_t k = 0; k < kModeCount; ++k) out[std::string(kEnergyModes[k].name)] = e[k];
+  return out;
 }
 
 nlohmann::json vec_json(const Vec3& v) {

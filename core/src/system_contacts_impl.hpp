@@ -70,21 +70,14 @@ struct PairQueue {
 
 // Energy sums of one chunk, lane by lane; reduced over the lanes in a fixed order.
 struct LaneEnergies {
-  ModesOf<Lanes> work{Lanes(0.0), Lanes(0.0), Lanes(0.0), Lanes(0.0)};
-  ModesOf<Lanes> stored{Lanes(0.0), Lanes(0.0), Lanes(0.0), Lanes(0.0)};
+  ModesOf<Lanes> work, stored;
   Lanes damped_normal = 0.0, damped_tangential = 0.0, normal_loading_work = 0.0;
   Lanes tangential_limit_work = 0.0;
 
   [[gnu::always_inline]] void add(const ResultOf<Lanes>& r, const LaneMask& used) {
     const Lanes zero(0.0);
-    work.normal += select(used, r.work.normal, zero);
-    work.tangential += select(used, r.work.tangential, zero);
-    work.rolling += select(used, r.work.rolling, zero);
-    work.twisting += select(used, r.work.twisting, zero);
-    stored.normal += select(used, r.stored.normal, zero);
-    stored.tangential += select(used, r.stored.tangential, zero);
-    stored.rolling += select(used, r.stored.rolling, zero);
-    stored.twisting += select(used, r.stored.twisting, zero);
+    for (std::size_t k = 0; k < kModeCount; ++k) work[k] += select(used, r.work[k], zero);
+    for (std::size_t k = 0; k < kModeCount; ++k) stored[k] += select(used, r.stored[k], zero);
     damped_normal += select(used, r.damped_normal, zero);
     damped_tangential += select(used, r.damped_tangential, zero);
     normal_loading_work += select(used, r.normal_loading_work, zero);
@@ -93,10 +86,13 @@ struct LaneEnergies {
   template <class Sums>
   void reduce_into(Sums& sums) const {
     for (int l = 0; l < kLanes; ++l) {
-      sums.work +=
-          ModeEnergies{work.normal[l], work.tangential[l], work.rolling[l], work.twisting[l]};
-      sums.stored += ModeEnergies{stored.normal[l], stored.tangential[l], stored.rolling[l],
-                                  stored.twisting[l]};
+      ModeEnergies w, st;
+      for (std::size_t k = 0; k < kModeCount; ++k) {
+        w[k] = work[k][l];
+        st[k] = stored[k][l];
+      }
+      sums.work += w;
+      sums.stored += st;
       sums.damped_normal += damped_normal[l];
       sums.damped_tangential += damped_tangential[l];
       sums.normal_loading_work += normal_loading_work[l];

@@ -72,11 +72,6 @@ struct PairOf {
   V3<T> wa, wb;  // angular velocities at the half step (rad/s)
 };
 
-template <class T>
-struct ModesOf {
-  T normal, tangential, rolling, twisting;
-};
-
 // What the law hands back: loads on both particles and the energy increments of this
 // step, from the same lines that computed the forces. Energies are only written when
 // the ledger is on.
@@ -318,8 +313,8 @@ inline void evaluate_contact(const LawOf<typename Fx::Model>& law, const PairInp
   out.force_a = to_vec3(r.force_a);
   out.torque_a = to_vec3(r.torque_a);
   out.torque_b = to_vec3(r.torque_b);
-  out.work = {r.work.normal, r.work.tangential, r.work.rolling, r.work.twisting};
-  out.stored = {r.stored.normal, r.stored.tangential, r.stored.rolling, r.stored.twisting};
+  out.work = r.work;
+  out.stored = r.stored;
   out.damped_normal = r.damped_normal;
   out.damped_tangential = r.damped_tangential;
   out.normal_loading_work = r.normal_loading_work;

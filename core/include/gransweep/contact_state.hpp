@@ -1,6 +1,7 @@
 // History of one contact (the part of the pair that must survive neighbour rebuilds).
 #pragma once
 
+#include "gransweep/energy_modes.hpp"
 #include "gransweep/vec.hpp"
 
 namespace gransweep {
@@ -21,24 +22,6 @@ struct ContactState {
 
   // The contact force on A at the last evaluation, along the unit normal n it used.
   Vec3 force_on_a(const Vec3& n) const { return (fn_prev + fdn_prev) * n + (ft + fdt); }
-};
-
-// Per-mode energy numbers, used for work, stored and dissipated energies.
-struct ModeEnergies {
-  double normal = 0, tangential = 0, rolling = 0, twisting = 0;
-
-  double total() const { return normal + tangential + rolling + twisting; }
-  ModeEnergies& operator+=(const ModeEnergies& o) {
-    normal += o.normal;
-    tangential += o.tangential;
-    rolling += o.rolling;
-    twisting += o.twisting;
-    return *this;
-  }
-  ModeEnergies operator-(const ModeEnergies& o) const {
-    return {normal - o.normal, tangential - o.tangential, rolling - o.rolling,
-            twisting - o.twisting};
-  }
 };
 
 // What one contact evaluation hands back: loads on both particles and the energy
