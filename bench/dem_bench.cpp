@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bench_specimen.hpp"
+#include "gransweep/contact_models/registry.hpp"
 #include "gransweep/errors.hpp"
 #include "gransweep/exit_codes.hpp"
 #include "gransweep/summary.hpp"
@@ -46,6 +47,13 @@ struct Variant {
   std::function<void(Scene&, ShearBenchOptions&)> apply;
 };
 
+void use_hertz_mindlin(ContactParams& c) {
+  c.normal_model = NormalModels::index_of("hertz");
+  c.tangential_model = TangentialModels::index_of("mindlin");
+  c.youngs_modulus = 5.1e8;
+  c.poisson_ratio = 0.25;
+}
+
 std::vector<Variant> effect_variants() {
   return {
       {"full scene", [](Scene&, ShearBenchOptions&) {}},
@@ -63,6 +71,19 @@ std::vector<Variant> effect_variants() {
        [](Scene&, ShearBenchOptions& o) { o.gravity = Vec3(0, -9.81, 0); }},
       {"stress every step (not on demand)",
        [](Scene&, ShearBenchOptions& o) { o.stress_every_step = true; }},
+      // The other contact models on the same packing (registry.hpp). E = 5.1e8 Pa, nu 0.25
+      // gives the paper's K_n = 12000 N/m as the Hertz tangent stiffness of two mean spheres
+      // (R* = 64 um) at the paper's mean contact force (about 0.06 N).
+      {"twisting coupled (one cap)",
+       [](Scene& s, ShearBenchOptions&) {
+         s.contact.twisting_model = TwistingModels::index_of("coupled");
+       }},
+      {"hertz + mindlin", [](Scene& s, ShearBenchOptions&) { use_hertz_mindlin(s.contact); }},
+      {"hertz + mindlin, twisting coupled",
+       [](Scene& s, ShearBenchOptions&) {
+         use_hertz_mindlin(s.contact);
+         s.contact.twisting_model = TwistingModels::index_of("coupled");
+       }},
   };
 }
 
