@@ -11,6 +11,7 @@
 #include <memory>
 #include <set>
 #include <stdexcept>
+#include <type_traits>
 
 #include "gransweep/json_input.hpp"
 #include "gransweep/run_limits.hpp"
@@ -510,37 +511,32 @@ void write_system_state(H5::Group& g, const SystemState& s) {
   write_vector(g, "group", s.group);
   write_vec3s(g, "x_at_build", s.x_at_build);
 
-  // Contacts as parallel arrays: Contact has padding, so it is not written as raw bytes.
+  // Contacts as parallel arrays, one dataset per history entry by its name
+  // (GRANSWEEP_CONTACT_HISTORY): Contact has padding, so it is not written as raw bytes.
   const std::size_t nc = s.contacts.size();
   std::vector<std::int32_t> ci(nc), cj(nc);
-  std::vector<Vec3> ft(nc), mr(nc), fdt(nc);
-  std::vector<double> mtw(nc), dmax(nc), dprev(nc), fn(nc), fdn(nc);
   std::vector<std::uint8_t> touching(nc);
   for (std::size_t k = 0; k < nc; ++k) {
-    const Contact& c = s.contacts[k];
-    ci[k] = c.i;
-    cj[k] = c.j;
-    ft[k] = c.state.ft;
-    mr[k] = c.state.mr;
-    fdt[k] = c.state.fdt;
-    mtw[k] = c.state.mtw;
-    dmax[k] = c.state.delta_max;
-    dprev[k] = c.state.delta_prev;
-    fn[k] = c.state.fn_prev;
-    fdn[k] = c.state.fdn_prev;
-    touching[k] = c.state.touching ? 1 : 0;
+    ci[k] = s.contacts[k].i;
+    cj[k] = s.contacts[k].j;
+    touching[k] = s.contacts[k].state.touching ? 1 : 0;
   }
   H5::Group cg = create_group(g, "contacts");
   write_vector(cg, "i", ci);
   write_vector(cg, "j", cj);
-  write_vec3s(cg, "ft", ft);
-  write_vec3s(cg, "mr", mr);
-  write_vec3s(cg, "fdt", fdt);
-  write_vector(cg, "mtw", mtw);
-  write_vector(cg, "delta_max", dmax);
-  write_vector(cg, "delta_prev", dprev);
-  write_vector(cg, "fn_prev", fn);
-  write_vector(cg, "fdn_prev", fdn);
+  const auto write_entry = [&](const char* name, auto member) {
+    using Value = std::decay_t<decltype(ContactState{}.*member)>;
+    std::vector<Value> column(nc);
+    for (std::size_t k = 0; k < nc; ++k) column[k] = s.contacts[k].state.*member;
+    if constexpr (std::is_same_v<Value, Vec3>) {
+      write_vec3s(cg, name, column);
+    } else {
+      write_vector(cg, name, column);
+    }
+  };
+#define GRANSWEEP_WRITE_ENTRY(kind, name) write_entry(#name, &ContactState::name);
+  GRANSWEEP_CONTACT_HISTORY(GRANSWEEP_WRITE_ENTRY)
+#undef GRANSWEEP_WRITE_ENTRY
   write_vector(cg, "touching", touching);
 
   H5::Group lg = create_group(g, "ledger");
@@ -603,13 +599,6 @@ SystemState read_system_state(const H5::Group& g) {
   const std::vector<std::int32_t> ci = read_array<std::int32_t>(cg, "i", 0);
   const auto nc = static_cast<long long>(ci.size());
   const std::vector<std::int32_t> cj = read_array<std::int32_t>(cg, "j", 0, nc);
-  const std::vector<Vec3> ft = read_vec3s(cg, "ft", nc), mr = read_vec3s(cg, "mr", nc),
-                          fdt = read_vec3s(cg, "fdt", nc);
-  const std::vector<double> mtw = read_array<double>(cg, "mtw", 0, nc),
-                            dmax = read_array<double>(cg, "delta_max", 0, nc),
-                            dprev = read_array<double>(cg, "delta_prev", 0, nc),
-                            fn = read_array<double>(cg, "fn_prev", 0, nc),
-                            fdn = read_array<double>(cg, "fdn_prev", 0, nc);
   const std::vector<std::uint8_t> touching = read_array<std::uint8_t>(cg, "touching", 0, nc);
   s.contacts.resize(ci.size());
   for (std::size_t k = 0; k < ci.size(); ++k) {
@@ -622,16 +611,21 @@ SystemState read_system_state(const H5::Group& g) {
     Contact& c = s.contacts[k];
     c.i = ci[k];
     c.j = cj[k];
-    c.state.ft = ft[k];
-    c.state.mr = mr[k];
-    c.state.fdt = fdt[k];
-    c.state.mtw = mtw[k];
-    c.state.delta_max = dmax[k];
-    c.state.delta_prev = dprev[k];
-    c.state.fn_prev = fn[k];
-    c.state.fdn_prev = fdn[k];
     c.state.touching = touching[k] != 0;
   }
+  const auto read_entry = [&](const char* name, auto member) {
+    using Value = std::decay_t<decltype(ContactState{}.*member)>;
+    std::vector<Value> column;
+    if constexpr (std::is_same_v<Value, Vec3>) {
+      column = read_vec3s(cg, name, nc);
+    } else {
+      column = read_array<double>(cg, name, 0, nc);
+    }
+    for (std::size_t k = 0; k < ci.size(); ++k) s.contacts[k].state.*member = column[k];
+  };
+#define GRANSWEEP_READ_ENTRY(kind, name) read_entry(#name, &ContactState::name);
+  GRANSWEEP_CONTACT_HISTORY(GRANSWEEP_READ_ENTRY)
+#undef GRANSWEEP_READ_ENTRY
 
   s.ledger = read_ledger(open("ledger"));
   return s;

@@ -16,6 +16,8 @@
 #include <cstddef>
 #include <limits>
 #include <sstream>
+#include <tuple>
+#include <type_traits>
 #include <utility>
 
 #include "gransweep/contact_law.hpp"
@@ -119,42 +121,70 @@ template <class Record>
   return fields;
 }
 
-// The history of a contact as one run of kHistory doubles, delta_max first; the
-// static_asserts hold contact_state.hpp to that order.
-constexpr int kHistory = 14;
-static_assert(offsetof(ContactState, delta_prev) == offsetof(ContactState, delta_max) + 8 &&
-              offsetof(ContactState, fn_prev) == offsetof(ContactState, delta_max) + 16 &&
-              offsetof(ContactState, fdn_prev) == offsetof(ContactState, delta_max) + 24 &&
-              offsetof(ContactState, mtw) == offsetof(ContactState, delta_max) + 32 &&
-              offsetof(ContactState, ft) == offsetof(ContactState, delta_max) + 40 &&
-              offsetof(ContactState, mr) == offsetof(ContactState, delta_max) + 64 &&
-              offsetof(ContactState, fdt) == offsetof(ContactState, delta_max) + 88 &&
-              sizeof(Vec3) == 24 &&
-              offsetof(ContactState, delta_max) + 8 * kHistory <= sizeof(ContactState));
+// The history of a contact is one run of kHistoryDoubles doubles (contact_state.hpp): it
+// crosses into lanes in blocks of 4 (and a tail of 2 and 1) and back.
+// base[l] points to lane l's run; q[f] = {base[0][f], ..., base[kLanes-1][f]}.
+[[gnu::always_inline]] inline void transpose_in(const double* const* base,
+                                                std::array<Lanes, kHistoryDoubles>& q) {
+  constexpr int kFull = kHistoryDoubles / 4 * 4;
+  const double* rows[kLanes];
+  for (int f = 0; f < kFull; f += 4) {
+    for (int l = 0; l < kLanes; ++l) rows[l] = base[l] + f;
+    std::array<Lanes, 4> block;
+    load_transposed4(rows, block);
+    for (int k = 0; k < 4; ++k) q[f + k] = block[k];
+  }
+  int f = kFull;
+  if constexpr (kHistoryDoubles - kFull >= 2) {
+    for (int l = 0; l < kLanes; ++l) rows[l] = base[l] + f;
+    std::array<Lanes, 2> pair;
+    load_transposed2(rows, pair);
+    q[f] = pair[0], q[f + 1] = pair[1];
+    f += 2;
+  }
+  if constexpr ((kHistoryDoubles - kFull) % 2 == 1)
+    q[f] = gather([&](int l) { return base[l][f]; });
+}
 
 [[gnu::always_inline]] inline StateOf<Lanes> gather_states(ContactState* const* st) {
   StateOf<Lanes> s;
   s.touching = gather([&](int l) { return st[l]->touching ? 1.0 : 0.0; }) > Lanes(0.0);
   s.sliding = gather([&](int l) { return st[l]->sliding ? 1.0 : 0.0; }) > Lanes(0.0);
-  const double* rows[kLanes];
-  for (int l = 0; l < kLanes; ++l) rows[l] = &st[l]->delta_max;
-  const auto advance = [&](int by) {
-    for (int l = 0; l < kLanes; ++l) rows[l] += by;
-  };
-  std::array<Lanes, 4> q;
-  load_transposed4(rows, q);
-  s.delta_max = q[0], s.delta_prev = q[1], s.fn_prev = q[2], s.fdn_prev = q[3];
-  advance(4);
-  load_transposed4(rows, q);
-  s.mtw = q[0], s.ft = {q[1], q[2], q[3]};
-  advance(4);
-  load_transposed4(rows, q);
-  s.mr = {q[0], q[1], q[2]}, s.fdt.x = q[3];
-  advance(4);
-  std::array<Lanes, 2> last;
-  load_transposed2(rows, last);
-  s.fdt.y = last[0], s.fdt.z = last[1];
+  const double* base[kLanes];
+  for (int l = 0; l < kLanes; ++l) base[l] = st[l]->history();
+  std::array<Lanes, kHistoryDoubles> q;
+  transpose_in(base, q);
+  history_from_run(s, q.data());
   return s;
+}
+
+// History value I of the run (0 <= I < kHistoryDoubles), read straight from the state:
+// the scatter below stores from registers with no run built in memory first (that cost
+// 3 % of the law stage's instructions).
+constexpr int kHistoryWidths[] = {
+#define GRANSWEEP_WIDTH_OF(kind, name) kHistoryWidth_##kind,
+    GRANSWEEP_CONTACT_HISTORY(GRANSWEEP_WIDTH_OF)
+#undef GRANSWEEP_WIDTH_OF
+};
+constexpr std::pair<int, int> field_and_component(int i) {
+  int field = 0;
+  while (i >= kHistoryWidths[field]) i -= kHistoryWidths[field++];
+  return {field, i};
+}
+[[gnu::always_inline]] inline auto history_fields(const StateOf<Lanes>& s) {
+#define GRANSWEEP_TIE(kind, name) std::tie(s.name),
+  return std::tuple_cat(GRANSWEEP_CONTACT_HISTORY(GRANSWEEP_TIE) std::tuple<>());
+#undef GRANSWEEP_TIE
+}
+template <int I>
+[[gnu::always_inline]] inline const Lanes& history_value(const StateOf<Lanes>& s) {
+  constexpr auto at = field_and_component(I);
+  const auto& field = std::get<at.first>(history_fields(s));
+  if constexpr (std::is_same_v<std::decay_t<decltype(field)>, Lanes>) {
+    return field;
+  } else {
+    return at.second == 0 ? field.x : (at.second == 1 ? field.y : field.z);
+  }
 }
 
 // The inverse of gather_states for the first `used` lanes.
@@ -164,18 +194,29 @@ static_assert(offsetof(ContactState, delta_prev) == offsetof(ContactState, delta
     st[l]->touching = s.touching[l];
     st[l]->sliding = s.sliding[l];
   }
-  double* rows[kLanes];
-  for (int l = 0; l < kLanes; ++l) rows[l] = &st[l]->delta_max;
-  const auto advance = [&](int by) {
-    for (int l = 0; l < kLanes; ++l) rows[l] += by;
-  };
-  store_transposed4({s.delta_max, s.delta_prev, s.fn_prev, s.fdn_prev}, rows, used);
-  advance(4);
-  store_transposed4({s.mtw, s.ft.x, s.ft.y, s.ft.z}, rows, used);
-  advance(4);
-  store_transposed4({s.mr.x, s.mr.y, s.mr.z, s.fdt.x}, rows, used);
-  advance(4);
-  store_transposed2({s.fdt.y, s.fdt.z}, rows, used);
+  constexpr int kFull = kHistoryDoubles / 4 * 4;
+  double* base[kLanes];
+  for (int l = 0; l < kLanes; ++l) base[l] = st[l]->history();
+  [&]<int... B>(std::integer_sequence<int, B...>) {
+    double* rows[kLanes];
+    const auto block = [&]<int F>(std::integral_constant<int, F>) {
+      for (int l = 0; l < kLanes; ++l) rows[l] = base[l] + F;
+      store_transposed4({history_value<F>(s), history_value<F + 1>(s), history_value<F + 2>(s),
+                         history_value<F + 3>(s)},
+                        rows, used);
+    };
+    (block(std::integral_constant<int, 4 * B>{}), ...);
+  }
+  (std::make_integer_sequence<int, kFull / 4>{});
+  if constexpr (kHistoryDoubles - kFull >= 2) {
+    double* rows[kLanes];
+    for (int l = 0; l < kLanes; ++l) rows[l] = base[l] + kFull;
+    store_transposed2({history_value<kFull>(s), history_value<kFull + 1>(s)}, rows, used);
+  }
+  if constexpr ((kHistoryDoubles - kFull) % 2 == 1) {
+    constexpr int kLast = kHistoryDoubles - 1;
+    for (int l = 0; l < used; ++l) base[l][kLast] = history_value<kLast>(s)[l];
+  }
 }
 
 }  // namespace

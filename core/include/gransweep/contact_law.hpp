@@ -52,13 +52,68 @@ struct LawOf {
 };
 using ContactLaw = LawOf<DefaultModel>;
 
-// The history of contacts (ContactState) in T.
+// The history of contacts (ContactState, GRANSWEEP_CONTACT_HISTORY) in T.
 template <class T>
 struct StateOf {
   MaskOf<T> touching, sliding;
-  T delta_max, delta_prev, fn_prev, fdn_prev, mtw;
-  V3<T> ft, mr, fdt;
+#define GRANSWEEP_LANE_scalar(name) T name;
+#define GRANSWEEP_LANE_vector(name) V3<T> name;
+#define GRANSWEEP_LANE_MEMBER(kind, name) GRANSWEEP_LANE_##kind(name)
+  GRANSWEEP_CONTACT_HISTORY(GRANSWEEP_LANE_MEMBER)
+#undef GRANSWEEP_LANE_MEMBER
+#undef GRANSWEEP_LANE_vector
+#undef GRANSWEEP_LANE_scalar
 };
+
+// The history from and to its run of kHistoryDoubles values, entry by entry.
+template <class T>
+[[gnu::always_inline]] inline void take(T& out, const T* run, int& at) {
+  out = run[at++];
+}
+template <class T>
+[[gnu::always_inline]] inline void take(V3<T>& out, const T* run, int& at) {
+  out = {run[at], run[at + 1], run[at + 2]};
+  at += 3;
+}
+template <class T>
+[[gnu::always_inline]] inline void put(const T& in, T* run, int& at) {
+  run[at++] = in;
+}
+template <class T>
+[[gnu::always_inline]] inline void put(const V3<T>& in, T* run, int& at) {
+  run[at] = in.x, run[at + 1] = in.y, run[at + 2] = in.z;
+  at += 3;
+}
+// Every history entry set to zero in the lanes of `where`.
+template <class M, class T>
+[[gnu::always_inline]] inline void clear_where(const M& where, T& x) {
+  x = select(where, T(0.0), x);
+}
+template <class M, class T>
+[[gnu::always_inline]] inline void clear_where(const M& where, V3<T>& x) {
+  x = select(where, V3<T>::zero(), x);
+}
+template <class M, class T>
+[[gnu::always_inline]] inline void clear_history_where(const M& where, StateOf<T>& s) {
+#define GRANSWEEP_CLEAR(kind, name) clear_where(where, s.name);
+  GRANSWEEP_CONTACT_HISTORY(GRANSWEEP_CLEAR)
+#undef GRANSWEEP_CLEAR
+}
+
+template <class T>
+[[gnu::always_inline]] inline void history_from_run(StateOf<T>& s, const T* run) {
+  int at = 0;
+#define GRANSWEEP_TAKE(kind, name) take(s.name, run, at);
+  GRANSWEEP_CONTACT_HISTORY(GRANSWEEP_TAKE)
+#undef GRANSWEEP_TAKE
+}
+template <class T>
+[[gnu::always_inline]] inline void history_to_run(const StateOf<T>& s, T* run) {
+  int at = 0;
+#define GRANSWEEP_PUT(kind, name) put(s.name, run, at);
+  GRANSWEEP_CONTACT_HISTORY(GRANSWEEP_PUT)
+#undef GRANSWEEP_PUT
+}
 
 // Geometry and kinematics of pairs at the current step.
 template <class T>
@@ -105,16 +160,7 @@ template <class Fx, class T>
   // lane is an old contact, or every lane touches, skip the selects below: one
   // well-predicted branch per pack.)
   const M fresh = !s.touching;
-  if (any_lane(fresh)) {
-    s.delta_max = select(fresh, zero, s.delta_max);
-    s.delta_prev = select(fresh, zero, s.delta_prev);
-    s.fn_prev = select(fresh, zero, s.fn_prev);
-    s.fdn_prev = select(fresh, zero, s.fdn_prev);
-    s.mtw = select(fresh, zero, s.mtw);
-    s.ft = select(fresh, V3<T>::zero(), s.ft);
-    s.mr = select(fresh, V3<T>::zero(), s.mr);
-    s.fdt = select(fresh, V3<T>::zero(), s.fdt);
-  }
+  if (any_lane(fresh)) clear_history_where(fresh, s);
 
   // Normal spring.
   const T rstar = in.ra * in.rb / (in.ra + in.rb);
@@ -252,14 +298,7 @@ template <class Fx, class T>
     }
   }
   s.sliding = s.sliding && in_contact;
-  s.delta_max = select(in_contact, s.delta_max, zero);
-  s.delta_prev = select(in_contact, s.delta_prev, zero);
-  s.fn_prev = select(in_contact, s.fn_prev, zero);
-  s.fdn_prev = select(in_contact, s.fdn_prev, zero);
-  s.mtw = select(in_contact, s.mtw, zero);
-  s.ft = select(in_contact, s.ft, none);
-  s.mr = select(in_contact, s.mr, none);
-  s.fdt = select(in_contact, s.fdt, none);
+  clear_history_where(!in_contact, s);
 }
 
 // One pair, in the kernel's Eigen types (tests, tools).
@@ -280,21 +319,17 @@ inline Vec3 to_vec3(const V3<double>& v) {
 }
 
 inline StateOf<double> to_lanes(const ContactState& s) {
-  return {s.touching, s.sliding, s.delta_max, s.delta_prev, s.fn_prev,
-          s.fdn_prev, s.mtw,     to_v3(s.ft), to_v3(s.mr),  to_v3(s.fdt)};
+  StateOf<double> out;
+  out.touching = s.touching;
+  out.sliding = s.sliding;
+  history_from_run(out, s.history());
+  return out;
 }
 inline ContactState from_lanes(const StateOf<double>& s) {
   ContactState out;
   out.touching = s.touching;
   out.sliding = s.sliding;
-  out.delta_max = s.delta_max;
-  out.delta_prev = s.delta_prev;
-  out.fn_prev = s.fn_prev;
-  out.fdn_prev = s.fdn_prev;
-  out.mtw = s.mtw;
-  out.ft = to_vec3(s.ft);
-  out.mr = to_vec3(s.mr);
-  out.fdt = to_vec3(s.fdt);
+  history_to_run(s, out.history());
   return out;
 }
 
