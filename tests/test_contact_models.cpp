@@ -373,3 +373,71 @@ TEST(ContactModels, UncompiledCompositionIsRefusedWithHowToEnableIt) {
 
 }  // namespace
 }  // namespace gransweep::testing
+
+namespace gransweep::testing {
+namespace {
+
+// The gross-sliding regime of elastic oblique impacts (the large-angle end of the
+// benchmark of Thornton, Cummins & Cleary 2011): a contact that slides throughout gets a
+// tangential impulse mu_p times the normal one, whatever its tangential stiffness, so
+// for sphere A hitting an equal sphere B at rest at angle theta from the line of centres
+// (e_n = 1 without damping): B leaves with v cos(theta) along n and mu_p v cos(theta)
+// along the slip, and A spins up by 5/2 mu_p v cos(theta) / R. It slides throughout when
+// the contact point's slip, v sin(theta), exceeds what the impulse can stop,
+// 7 mu_p v cos(theta) (the factor 1 + m R^2 / I = 7/2, on both spheres).
+TEST(ObliqueImpact, GrossSlidingImpulseIsMuTimesTheNormalOneForEveryTangentialModel) {
+  const double r = 100e-6, v = 0.5, mu = 0.1;
+  for (const char* tangential : {"mindlin", "linear"}) {
+    for (double angle_deg : {60.0, 80.0}) {
+      SCOPED_TRACE(std::string(tangential) + " at " + std::to_string(angle_deg) + " degrees");
+      ContactParams c = hertz_params();
+      c.mu_p = mu;
+      c.tangential_model = TangentialModels::index_of(tangential);
+      c.ks = 1e5;
+      const double theta = angle_deg * M_PI / 180;
+      ASSERT_GT(std::tan(theta), 7 * mu);
+      Box box;
+      box.size = Vec3(4e-3, 4e-3, 4e-3);
+      Particles p;
+      // Offset in y so that the line of centres is along x when they touch.
+      const double gap = 0.002 * r;
+      p.add(Vec3(2e-3 - 2 * r - gap, 2e-3 - gap * std::tan(theta), 2e-3),
+            Vec3(v * std::cos(theta), v * std::sin(theta), 0), Vec3::Zero(), r, kDensity);
+      p.add(Vec3(2e-3, 2e-3, 2e-3), Vec3::Zero(), Vec3::Zero(), r, kDensity);
+      const double dt = 0.02 * estimate_stable_step(c, p, 0.05).dt;
+      System s(box, p, c, SystemConfig{dt, 0.4 * r, 0.5});
+      // The line of centres turns a little while A slides past B (by about
+      // 1.5 delta_max tan(theta) / (2 r), a few percent of mu here): B's impulse is read in
+      // the frame of the mean normal over the contact.
+      Vec3 n_touch = Vec3::Zero(), n_apart = Vec3::Zero();
+      const auto normal = [&] {
+        return Vec3((s.particles().x[1] - s.particles().x[0]).normalized());
+      };
+      bool touched = false;
+      for (int i = 0; i < 2000000; ++i) {
+        s.step();
+        if (!touched && s.touching_count() > 0) n_touch = normal();
+        touched = touched || s.touching_count() > 0;
+        if (touched && s.touching_count() == 0) {
+          n_apart = normal();
+          break;
+        }
+      }
+      ASSERT_TRUE(touched);
+      const Vec3 n = (n_touch + n_apart).normalized();   // A towards B, mean over the contact
+      const Vec3 t = Vec3(-n[1], n[0], 0).normalized();  // in the plane of motion, +y side
+      const Vec3 vb = s.particles().v[1];
+      const double vn = v * std::cos(theta);
+      // The normal transfer to 1 % (the mean normal leaves 0.7 % at 80 degrees); the
+      // tangential impulse and A's spin against the normal impulse to 0.2 % (measured:
+      // 1e-4 and 2e-4).
+      const double jn = vb.dot(n);
+      EXPECT_NEAR(jn / vn, 1.0, 0.01);
+      EXPECT_NEAR(vb.dot(t) / (mu * jn), 1.0, 0.002);
+      EXPECT_NEAR(-s.particles().w[0][2] / (2.5 * mu * jn / r), 1.0, 0.002);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace gransweep::testing
