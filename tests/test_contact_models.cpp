@@ -430,7 +430,7 @@ TEST(ObliqueImpact, GrossSlidingImpulseIsMuTimesTheNormalOneForEveryTangentialMo
       const double vn = v * std::cos(theta);
       // The normal transfer to 1 % (the mean normal leaves 0.7 % at 80 degrees); the
       // tangential impulse and A's spin against the normal impulse to 0.2 % (measured:
-      // 1e-4 and 2e-4).
+      // 1e-4 to 3e-4).
       const double jn = vb.dot(n);
       EXPECT_NEAR(jn / vn, 1.0, 0.01);
       EXPECT_NEAR(vb.dot(t) / (mu * jn), 1.0, 0.002);
