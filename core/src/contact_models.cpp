@@ -5,8 +5,10 @@
 namespace gransweep {
 
 bool ContactParams::tangential_acts() const {
-  // A linear spring needs K_s; Mindlin's stiffness follows from E and nu.
-  return mu_p > 0 && (tangential_model != TangentialModels::index_of("linear") || ks > 0);
+  bool acts = false;
+  TangentialModels::visit(tangential_model,
+                          [&](auto model) { acts = decltype(model)::type::acts(*this); });
+  return acts;
 }
 
 bool ContactParams::rolling_acts() const {

@@ -58,6 +58,11 @@ const ColumnDoc kColumnsAfter[] = {
     {"rattler_fraction", "1", "fraction of the central half's free particles that are rattlers"},
 };
 
+// The column of a per-mode series: "stored_" or "dissipated_" + the mode's name.
+std::string mode_column(const char* prefix, const EnergyMode& m) {
+  return prefix + std::string(m.name);
+}
+
 const std::vector<ColumnDoc>& columns_table() {
   static const std::vector<ColumnDoc> table = [] {
     std::vector<ColumnDoc> t(std::begin(kColumnsBefore), std::end(kColumnsBefore));
@@ -72,11 +77,6 @@ const std::vector<ColumnDoc>& columns_table() {
     return t;
   }();
   return table;
-}
-
-// The column of a per-mode series: "stored_" or "dissipated_" + the mode's name.
-std::string mode_column(const char* prefix, const EnergyMode& m) {
-  return prefix + std::string(m.name);
 }
 
 double mean_of(const std::vector<double>& v, std::size_t lo, std::size_t hi) {
@@ -304,15 +304,15 @@ nlohmann::json ShearSeries::statistics(const Scene& scene, double h0, double amp
     const auto& step = data_.at("step");
     const double per_step = step[0] > 0 ? travelled[0] / step[0] : 0.0;
     std::size_t first = 0;
+    std::vector<std::string> dissipation;  // every mode's, then the dampers'
+    for (const EnergyMode& m : kEnergyModes) dissipation.push_back(mode_column("dissipated_", m));
+    for (const char* name : {"damped_normal", "damped_tangential"}) dissipation.push_back(name);
     for (int c = 0; c < scene.loading.cycles && first < n; ++c) {
       std::size_t last = first;
       while (last < n && travelled[last] <= (c + 1) * cycle * (1 + 1e-9) + 1.5 * per_step) ++last;
       if (last == first) break;
       double dissipated = 0;
-      std::vector<std::string> names;
-      for (const EnergyMode& m : kEnergyModes) names.push_back(mode_column("dissipated_", m));
-      for (const char* name : {"damped_normal", "damped_tangential"}) names.push_back(name);
-      for (const std::string& name : names) {
+      for (const std::string& name : dissipation) {
         const auto& v = data_.at(name);
         dissipated += v[last - 1] - (first == 0 ? 0.0 : v[first - 1]);
       }

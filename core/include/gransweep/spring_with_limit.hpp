@@ -12,14 +12,22 @@
 
 namespace gransweep {
 
+// Where a trial load of squared norm norm2 exceeds the limit (slides), and the factor that
+// scales it back onto the limit there (finite, and unused, elsewhere). Shared with the
+// coupled rolling-twisting moment, whose norm spans two springs.
+template <class T>
+[[gnu::always_inline]] inline T scale_to_limit(const T& norm2, const T& limit, MaskOf<T>& slides) {
+  slides = norm2 > limit * limit;
+  return limit / lane_sqrt(select(slides, norm2, T(1.0)));
+}
+
 // Returns where the spring slides (was capped this step).
 template <class T>
 [[gnu::always_inline]] inline MaskOf<T> update_spring_with_limit(V3<T>& s, const V3<T>& increment,
                                                                  const T& k, const T& limit) {
   s -= k * increment;
-  const T norm2 = squared_norm(s);
-  const MaskOf<T> slides = norm2 > limit * limit;
-  const T scale = limit / lane_sqrt(select(slides, norm2, T(1.0)));  // finite where unused
+  MaskOf<T> slides;
+  const T scale = scale_to_limit(squared_norm(s), limit, slides);
   s = select(slides, s * scale, s);
   return slides;
 }

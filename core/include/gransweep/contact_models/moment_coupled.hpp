@@ -14,8 +14,10 @@
 #include <string_view>
 
 #include "gransweep/contact_models/moment_kinematics.hpp"
+#include "gransweep/contact_models/moment_separate.hpp"
 #include "gransweep/contact_params.hpp"
 #include "gransweep/objective_rotation.hpp"
+#include "gransweep/spring_with_limit.hpp"
 
 namespace gransweep {
 
@@ -24,15 +26,8 @@ struct MomentCoupled {
 
   static constexpr bool one_spring = true;  // rolling and twisting act together
 
-  struct Constants {
-    explicit Constants(const ContactParams& p)
-        : kr(p.kr),
-          ktw(p.ktw),
-          mu_r(p.mu_r),
-          half_inv_kr(p.kr > 0 ? 0.5 / p.kr : 0.0),
-          half_inv_ktw(p.ktw > 0 ? 0.5 / p.ktw : 0.0) {}
-    double kr, ktw, mu_r, half_inv_kr, half_inv_ktw;
-  };
+  // The springs' constants are those of the separate reading (mu_tw unused).
+  using Constants = MomentSeparate::Constants;
 
   // One spring: both parts act, or neither (the cap is mu_r R* f_n for both).
   static bool rolling_acts(const ContactParams& p) { return (p.kr > 0 || p.ktw > 0) && p.mu_r > 0; }
@@ -54,9 +49,8 @@ struct MomentCoupled {
       s.mr -= T(c.kr) * roll_increment;
       s.mtw -= T(c.ktw) * twist_increment;
       const T limit = T(c.mu_r) * k.rstar * k.fn;
-      const T norm2 = squared_norm(s.mr) + s.mtw * s.mtw;
-      const MaskOf<T> slides = norm2 > limit * limit;
-      const T scale = limit / lane_sqrt(select(slides, norm2, T(1.0)));
+      MaskOf<T> slides;
+      const T scale = scale_to_limit(squared_norm(s.mr) + s.mtw * s.mtw, limit, slides);
       s.mr = select(slides, s.mr * scale, s.mr);
       s.mtw = select(slides, s.mtw * scale, s.mtw);
       if constexpr (Fx::ledger) {

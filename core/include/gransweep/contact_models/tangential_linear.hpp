@@ -25,6 +25,9 @@ struct TangentialLinear {
     double ks, half_inv_ks, damper;
   };
 
+  // The spring can hold a load: it has a stiffness and a limit.
+  static bool acts(const ContactParams& p) { return p.ks > 0 && p.mu_p > 0; }
+
   static double stable_stiffness(const ContactParams& p, double /*r_min*/, double /*overlap*/) {
     return p.ks;
   }

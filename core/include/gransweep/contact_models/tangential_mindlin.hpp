@@ -30,6 +30,9 @@ struct TangentialMindlin {
     double eight_g_star, two_beta;
   };
 
+  // The stiffness follows from E and nu, so only the limit decides.
+  static bool acts(const ContactParams& p) { return p.mu_p > 0; }
+
   // The stiffness 8 G* sqrt(R* delta) at overlap delta (N/m).
   static double stiffness(const ContactParams& p, double rstar, double delta) {
     return 8.0 * p.g_star() * std::sqrt(rstar * delta);
