@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -329,13 +330,16 @@ TEST(ContactModels, ScenesNameTheirModelsAndOnlyTheParametersTheyRead) {
   with_kn["kn"] = 1e4;
   auto errors = load_errors(free_scene(with_kn));
   ASSERT_EQ(errors.size(), 1u);
-  EXPECT_EQ(errors[0].rfind("/contact/kn: has no meaning with /contact/normal \"hertz\"", 0), 0u)
-      << errors[0];
+  EXPECT_EQ(errors[0],
+            "/contact/kn: has no meaning with contact models hertz/linear/separate (it is read "
+            "only by normal \"walton_braun\"); remove it");
 
   errors = load_errors(free_scene({{"tangential", "mindlin"}, {"ks", 100}}));
   ASSERT_EQ(errors.size(), 3u);  // ks refused, E and nu required
   EXPECT_EQ(errors[0].rfind("/contact/ks: has no meaning", 0), 0u) << errors[0];
-  EXPECT_EQ(errors[1].rfind("/contact/youngs_modulus: required", 0), 0u) << errors[1];
+  EXPECT_EQ(errors[1],
+            "/contact/youngs_modulus: required by tangential \"mindlin\" (E of the particles, "
+            "Pa, > 0)");
   EXPECT_EQ(errors[2].rfind("/contact/poisson_ratio: required", 0), 0u) << errors[2];
 
   errors = load_errors(free_scene({{"twisting", "coupled"}, {"mu_tw", 0.1}}));
@@ -344,12 +348,78 @@ TEST(ContactModels, ScenesNameTheirModelsAndOnlyTheParametersTheyRead) {
 
   errors = load_errors(free_scene({{"youngs_modulus", 7e10}}));
   ASSERT_EQ(errors.size(), 1u);
-  EXPECT_EQ(errors[0].rfind("/contact/youngs_modulus: is only read by", 0), 0u) << errors[0];
+  EXPECT_EQ(errors[0],
+            "/contact/youngs_modulus: has no meaning with contact models "
+            "walton_braun/linear/separate (it is read only by normal \"hertz\", tangential "
+            "\"mindlin\"); remove it");
 
   errors = load_errors(
       free_scene({{"normal", "hertz"}, {"youngs_modulus", 0}, {"poisson_ratio", 0.25}}));
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_EQ(errors[0].rfind("/contact/youngs_modulus", 0), 0u) << errors[0];
+}
+
+// The rule is the models' declarations, not a list per key: under every composition (compiled
+// or not), each declared key is accepted exactly where one of the chosen models reads it,
+// refused by its pointer elsewhere, and each required key is named when it is missing.
+TEST(ContactModels, EveryDeclaredKeyIsReadExactlyWhereAChosenModelDeclaresIt) {
+  const std::map<std::string, double> sample = {{"kn", 1e4},
+                                                {"er", 2},
+                                                {"ks", 2e3},
+                                                {"mu_p", 0.4},
+                                                {"kr", 1e-2},
+                                                {"ktw", 1e-2},
+                                                {"mu_r", 0.3},
+                                                {"mu_tw", 0.2},
+                                                {"youngs_modulus", 7e10},
+                                                {"poisson_ratio", 0.25}};
+  for (const std::string& key : declared_contact_keys())
+    ASSERT_TRUE(sample.count(key)) << key << ": give this test a value for the new key";
+  for (std::size_t n = 0; n < NormalModels::size; ++n)
+    for (std::size_t tg = 0; tg < TangentialModels::size; ++tg)
+      for (std::size_t tw = 0; tw < TwistingModels::size; ++tw) {
+        ContactParams c;
+        c.normal_model = static_cast<std::uint8_t>(n);
+        c.tangential_model = static_cast<std::uint8_t>(tg);
+        c.twisting_model = static_cast<std::uint8_t>(tw);
+        const Json models = {{"normal", NormalModels::names[n]},
+                             {"tangential", TangentialModels::names[tg]},
+                             {"twisting", TwistingModels::names[tw]}};
+        Json needed = models;  // what the models require, and nothing else
+        for (const RequiredContactKey& r : required_contact_keys(c))
+          needed[r.key] = sample.at(r.key);
+        const std::string label = composition_label(n, tg, tw);
+        const bool compiled = compiled_contact_kernels(c) != nullptr;
+        const auto errors_of = [&](const Json& contact) {
+          auto errors = load_errors(free_scene(contact));
+          if (!compiled && !errors.empty() &&
+              errors.back().rfind("/contact/normal: contact models", 0) == 0)
+            errors.pop_back();  // the uncompiled composition, named only once all else holds
+          return errors;
+        };
+        EXPECT_TRUE(errors_of(needed).empty()) << label;
+        for (const std::string& key : declared_contact_keys()) {
+          Json with = needed;
+          with[key] = sample.at(key);
+          const auto errors = errors_of(with);
+          if (contact_models_read(c, key)) {
+            EXPECT_TRUE(errors.empty()) << label << " " << key << ": " << errors[0];
+          } else {
+            ASSERT_EQ(errors.size(), 1u) << label << " " << key;
+            EXPECT_EQ(errors[0].rfind(
+                          "/contact/" + key + ": has no meaning with contact models " + label, 0),
+                      0u)
+                << errors[0];
+          }
+        }
+        for (const RequiredContactKey& r : required_contact_keys(c)) {
+          Json without = needed;
+          without.erase(r.key);
+          const auto errors = errors_of(without);
+          ASSERT_EQ(errors.size(), 1u) << label << " " << r.key;
+          EXPECT_EQ(errors[0].rfind("/contact/" + r.key + ": required by ", 0), 0u) << errors[0];
+        }
+      }
 }
 
 // A composition the build does not compile is refused at load, naming the CMake entry.

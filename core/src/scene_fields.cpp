@@ -1,5 +1,6 @@
 #include "gransweep/scene_fields.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
@@ -144,13 +145,6 @@ SceneField follows(std::string pointer, SceneKinds kinds, Get get,
   return f;
 }
 
-// The field only enters the canonical scene when `present` holds (a parameter the
-// scene's contact models do not use).
-SceneField only_if(SceneField f, std::function<bool(const Scene&)> present) {
-  f.present = std::move(present);
-  return f;
-}
-
 // A contact model's name (registry.hpp), held as its index in List. The default model
 // stays out of the canonical scene, so a scene that does not choose keeps the identity it
 // had before the models could be chosen.
@@ -170,18 +164,18 @@ SceneField model_field(std::string pointer, std::uint8_t ContactParams::*member)
   return f;
 }
 
-bool walton_braun(const Scene& s) {
-  return s.contact.normal_model == NormalModels::index_of("walton_braun");
-}
-bool linear_tangential(const Scene& s) {
-  return s.contact.tangential_model == TangentialModels::index_of("linear");
-}
-bool separate_twisting(const Scene& s) {
-  return s.contact.twisting_model == TwistingModels::index_of("separate");
-}
-// Whether the scene's models read E and nu (hertz or mindlin).
-bool elastic_constants_used(const Scene& s) {
-  return !walton_braun(s) || !linear_tangential(s);
+// A contact key that the models declare (model_params.hpp) enters the canonical scene only
+// where the scene's models read it, so a parameter they ignore cannot split one job in two.
+void hold_contact_keys_where_read(std::vector<SceneField>& table) {
+  const std::string prefix = "/contact/";
+  for (const std::string& key : declared_contact_keys()) {
+    const auto it = std::find_if(table.begin(), table.end(),
+                                 [&](const SceneField& f) { return f.pointer == prefix + key; });
+    if (it == table.end())  // a model reads a key the scene cannot give
+      throw std::logic_error(prefix + key + ": declared by " + contact_key_readers(key) +
+                             " but not a scene field");
+    it->present = [key](const Scene& s) { return contact_models_read(s.contact, key); };
+  }
 }
 
 // specimen.file: a relative path is read against the scene file's directory (when the
@@ -219,37 +213,36 @@ std::vector<SceneField> build_table() {
           "/kind", both, [](auto& s) -> auto& { return s.kind; }),
 
       // The contact law, both kinds (a simple_shear scene's shear phase): the models, then
-      // their parameters, each in the identity only where the models use it.
+      // their parameters, each in the identity only where the models read it
+      // (hold_contact_keys_where_read).
       model_field<NormalModels>("/contact/normal", &ContactParams::normal_model),
       model_field<TangentialModels>("/contact/tangential", &ContactParams::tangential_model),
       model_field<TwistingModels>("/contact/twisting", &ContactParams::twisting_model),
       field(
-          "/contact/kn", both, [](auto& s) -> auto& { return s.contact.kn; }, walton_braun),
+          "/contact/kn", both, [](auto& s) -> auto& { return s.contact.kn; }),
       field(
-          "/contact/ks", both, [](auto& s) -> auto& { return s.contact.ks; }, linear_tangential),
+          "/contact/ks", both, [](auto& s) -> auto& { return s.contact.ks; }),
       field(
           "/contact/kr", both, [](auto& s) -> auto& { return s.contact.kr; }),
       follows(
           "/contact/ktw", both, [](auto& s) -> auto& { return s.contact.ktw; },
           [](Scene& s) { s.contact.ktw = s.contact.kr; }),
       field(
-          "/contact/er", both, [](auto& s) -> auto& { return s.contact.er; }, walton_braun),
+          "/contact/er", both, [](auto& s) -> auto& { return s.contact.er; }),
       field(
           "/contact/mu_p", both, [](auto& s) -> auto& { return s.contact.mu_p; }),
       field(
           "/contact/mu_r", both, [](auto& s) -> auto& { return s.contact.mu_r; }),
-      only_if(follows(
-                  "/contact/mu_tw", both, [](auto& s) -> auto& { return s.contact.mu_tw; },
-                  [](Scene& s) { s.contact.mu_tw = s.contact.mu_r; }),
-              separate_twisting),
+      follows(
+          "/contact/mu_tw", both, [](auto& s) -> auto& { return s.contact.mu_tw; },
+          [](Scene& s) { s.contact.mu_tw = s.contact.mu_r; }),
       field(
           "/contact/damping", both, [](auto& s) -> auto& { return s.contact.damping; }),
       field(
           "/contact/youngs_modulus", both,
-          [](auto& s) -> auto& { return s.contact.youngs_modulus; }, elastic_constants_used),
+          [](auto& s) -> auto& { return s.contact.youngs_modulus; }),
       field(
-          "/contact/poisson_ratio", both, [](auto& s) -> auto& { return s.contact.poisson_ratio; },
-          elastic_constants_used),
+          "/contact/poisson_ratio", both, [](auto& s) -> auto& { return s.contact.poisson_ratio; }),
 
       field(
           "/numerics/skin", both, [](auto& s) -> auto& { return s.numerics.skin; }),
@@ -378,7 +371,11 @@ SceneKinds kind_bit(const std::string& kind) {
 }
 
 const std::vector<SceneField>& scene_fields() {
-  static const std::vector<SceneField> table = build_table();
+  static const std::vector<SceneField> table = [] {
+    std::vector<SceneField> t = build_table();
+    hold_contact_keys_where_read(t);
+    return t;
+  }();
   return table;
 }
 

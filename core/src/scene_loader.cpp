@@ -259,41 +259,20 @@ std::vector<std::string> check_contact_models(const Json& doc, const Scene& s) {
   std::vector<std::string> errors;
   const ContactParams& c = s.contact;
   const Json contact = doc.value("contact", Json::object());
-  const std::string normal(NormalModels::names[c.normal_model]);
-  const std::string tangential(TangentialModels::names[c.tangential_model]);
-  const bool walton_braun = c.normal_model == NormalModels::index_of("walton_braun");
-  const bool linear = c.tangential_model == TangentialModels::index_of("linear");
-  const bool separate = c.twisting_model == TwistingModels::index_of("separate");
-  const auto refuse = [&](const char* key, const std::string& why) {
-    if (contact.contains(key)) errors.push_back(std::string("/contact/") + key + ": " + why);
-  };
-  if (!walton_braun) {
-    refuse("kn", "has no meaning with /contact/normal \"" + normal +
-                     "\" (its stiffness follows from youngs_modulus and poisson_ratio); remove it");
-    refuse("er", "has no meaning with /contact/normal \"" + normal +
-                     "\" (an elastic law has no unload stiffening); remove it");
+  // From the models' own declarations (model_params.hpp): a key they don't read is
+  // refused, a key one of them requires must be given.
+  const std::string models =
+      composition_label(c.normal_model, c.tangential_model, c.twisting_model);
+  for (const std::string& key : declared_contact_keys()) {
+    if (contact.contains(key) && !contact_models_read(c, key))
+      errors.push_back(std::string("/contact/") + key + ": has no meaning with contact models " +
+                       models + " (it is read only by " + contact_key_readers(key) +
+                       "); remove it");
   }
-  if (!linear) {
-    refuse("ks", "has no meaning with /contact/tangential \"" + tangential +
-                     "\" (its stiffness follows from youngs_modulus and poisson_ratio); remove it");
-  }
-  if (!separate) {
-    refuse("mu_tw",
-           "has no meaning with /contact/twisting \"coupled\" (one cap, mu_r R* f_n, holds the "
-           "rolling and twisting moment together); remove it");
-  }
-  const bool elastic = !walton_braun || !linear;
-  for (const char* key : {"youngs_modulus", "poisson_ratio"}) {
-    if (!elastic) {
-      refuse(key,
-             "is only read by /contact/normal \"hertz\" or /contact/tangential "
-             "\"mindlin\", and this scene's models are walton_braun and linear; remove it");
-    } else if (!contact.contains(key)) {
-      errors.push_back(std::string("/contact/") + key + ": required with /contact/normal \"" +
-                       normal + "\" and /contact/tangential \"" + tangential + "\"" +
-                       (std::string(key) == "youngs_modulus" ? " (E of the particles, Pa, > 0)"
-                                                             : " (nu, 0 to below 0.5)"));
-    }
+  for (const RequiredContactKey& r : required_contact_keys(c)) {
+    if (!contact.contains(r.key))
+      errors.push_back(std::string("/contact/") + r.key + ": required by " + r.required_by + " (" +
+                       r.what + ")");
   }
   if (errors.empty() && compiled_contact_kernels(c) == nullptr)
     errors.push_back("/contact/normal: " + uncompiled_contact_models_message(c));

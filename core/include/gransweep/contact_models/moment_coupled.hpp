@@ -11,8 +11,10 @@
 // change of its own stored energy, as with separate springs. Units: N m/rad, N m.
 #pragma once
 
+#include <array>
 #include <string_view>
 
+#include "gransweep/contact_models/model_params.hpp"
 #include "gransweep/contact_models/moment_kinematics.hpp"
 #include "gransweep/contact_models/moment_separate.hpp"
 #include "gransweep/contact_params.hpp"
@@ -23,6 +25,8 @@ namespace gransweep {
 
 struct MomentCoupled {
   static constexpr std::string_view name = "coupled";
+  // The keys of "contact" it reads (model_params.hpp): one cap, so no mu_tw.
+  static constexpr std::array params{ModelParam{"kr"}, ModelParam{"ktw"}, ModelParam{"mu_r"}};
 
   static constexpr bool one_spring = true;  // rolling and twisting act together
 

@@ -8,8 +8,10 @@
 // Stored energies |M_r|^2 / (2 K_r) and M_tw^2 / (2 K_tw). Units: N m/rad, N m.
 #pragma once
 
+#include <array>
 #include <string_view>
 
+#include "gransweep/contact_models/model_params.hpp"
 #include "gransweep/contact_models/moment_kinematics.hpp"
 #include "gransweep/contact_params.hpp"
 #include "gransweep/objective_rotation.hpp"
@@ -19,6 +21,9 @@ namespace gransweep {
 
 struct MomentSeparate {
   static constexpr std::string_view name = "separate";
+  // The keys of "contact" it reads (model_params.hpp).
+  static constexpr std::array params{ModelParam{"kr"}, ModelParam{"ktw"}, ModelParam{"mu_r"},
+                                     ModelParam{"mu_tw"}};
 
   static constexpr bool one_spring = false;  // rolling and twisting act together
 

@@ -10,9 +10,11 @@
 // pulls the pair together. Units: Pa, m, N.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <string_view>
 
+#include "gransweep/contact_models/model_params.hpp"
 #include "gransweep/contact_models/normal_force.hpp"
 #include "gransweep/contact_params.hpp"
 #include "gransweep/lanes.hpp"
@@ -21,6 +23,9 @@ namespace gransweep {
 
 struct NormalHertz {
   static constexpr std::string_view name = "hertz";
+  // The keys of "contact" it reads (model_params.hpp): one material for both spheres.
+  static constexpr std::array params{ModelParam{"youngs_modulus", "E of the particles, Pa, > 0"},
+                                     ModelParam{"poisson_ratio", "nu, 0 to below 0.5"}};
 
   struct Constants {
     explicit Constants(const ContactParams& p)

@@ -10,9 +10,11 @@
 // Units: N/m, m, N.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <string_view>
 
+#include "gransweep/contact_models/model_params.hpp"
 #include "gransweep/contact_models/normal_force.hpp"
 #include "gransweep/contact_params.hpp"
 #include "gransweep/lanes.hpp"
@@ -21,6 +23,8 @@ namespace gransweep {
 
 struct NormalWaltonBraun {
   static constexpr std::string_view name = "walton_braun";
+  // The keys of "contact" it reads (model_params.hpp).
+  static constexpr std::array params{ModelParam{"kn"}, ModelParam{"er"}};
 
   struct Constants {
     explicit Constants(const ContactParams& p)

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <tuple>
 #include <type_traits>
+#include <vector>
 
 #include "gransweep/contact_models/moment_coupled.hpp"
 #include "gransweep/contact_models/moment_separate.hpp"
@@ -72,5 +73,28 @@ inline std::string composition_label(std::size_t normal, std::size_t tangential,
          std::string(TangentialModels::names[tangential]) + "/" +
          std::string(TwistingModels::names[twisting]);
 }
+
+}  // namespace gransweep
+
+namespace gransweep {
+
+// What the models read of a scene's "contact" object, from their `params` declarations
+// (model_params.hpp); implemented in contact_models.cpp over the three lists above.
+
+// Every key some model declares, once each, in registry order.
+std::vector<std::string> declared_contact_keys();
+
+// Whether the scene's models (c's indices) read `key`; true for a key no model declares.
+bool contact_models_read(const ContactParams& c, std::string_view key);
+
+// The models that declare `key`, e.g. `normal "hertz", tangential "mindlin"`.
+std::string contact_key_readers(std::string_view key);
+
+// The keys the scene's models require (no default), once each, in registry order, with
+// what the scene must give and which of its models require it.
+struct RequiredContactKey {
+  std::string key, what, required_by;
+};
+std::vector<RequiredContactKey> required_contact_keys(const ContactParams& c);
 
 }  // namespace gransweep

@@ -4,9 +4,11 @@
 // Units: N/m.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <string_view>
 
+#include "gransweep/contact_models/model_params.hpp"
 #include "gransweep/contact_models/normal_force.hpp"
 #include "gransweep/contact_params.hpp"
 #include "gransweep/lanes.hpp"
@@ -15,6 +17,8 @@ namespace gransweep {
 
 struct TangentialLinear {
   static constexpr std::string_view name = "linear";
+  // The keys of "contact" it reads (model_params.hpp).
+  static constexpr std::array params{ModelParam{"ks"}, ModelParam{"mu_p"}};
   static constexpr std::string_view stiffness_field = "ks";
 
   struct Constants {

@@ -11,9 +11,11 @@
 // Units: Pa, m, N/m.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <string_view>
 
+#include "gransweep/contact_models/model_params.hpp"
 #include "gransweep/contact_models/normal_force.hpp"
 #include "gransweep/contact_params.hpp"
 #include "gransweep/lanes.hpp"
@@ -22,6 +24,10 @@ namespace gransweep {
 
 struct TangentialMindlin {
   static constexpr std::string_view name = "mindlin";
+  // The keys of "contact" it reads (model_params.hpp): k_t from one material.
+  static constexpr std::array params{ModelParam{"youngs_modulus", "E of the particles, Pa, > 0"},
+                                     ModelParam{"poisson_ratio", "nu, 0 to below 0.5"},
+                                     ModelParam{"mu_p"}};
   static constexpr std::string_view stiffness_field = "youngs_modulus";
 
   struct Constants {
