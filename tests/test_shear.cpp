@@ -140,6 +140,34 @@ TEST(SimpleShear, MonotonicRunClosesTheLedgerAndHoldsSigmaN) {
     EXPECT_TRUE(doc["properties"].contains(key)) << "summary field " << key << " is undocumented";
 }
 
+// Hertz-Mindlin end to end: the specimen is prepared and sheared with hertz and mindlin
+// (the preparation identity holds the models), under the servo's Hertz stiffness rule and
+// the Hertz stable step (docs/physics.md, section 4). E = 2 GPa gives overlaps near those of
+// the base run's K_n = 12000 N/m at 700 kPa. Measured (2026-12-18): balance 6.7e-6, sigma_n
+// mean error 2.8 %, largest deviation 4.4 %, mu_s 0.84 against the base run's 0.80.
+TEST(SimpleShear, HertzMindlinRunClosesTheLedgerAndHoldsSigmaN) {
+  nlohmann::json scene = base_scene();
+  scene["contact"]["normal"] = "hertz";
+  scene["contact"]["tangential"] = "mindlin";
+  scene["contact"]["youngs_modulus"] = 2e9;
+  scene["contact"]["poisson_ratio"] = 0.25;
+  const nlohmann::json s = run("hertz-mindlin", scene);
+  std::printf(
+      "hertz/mindlin: steps %d dt %.3e mu_s %.3f (base %.3f) balance %.2e sigma_n error %.3f "
+      "max %.3f\n",
+      s["steps"].get<int>(), s["dt"].get<double>(), s["mu_s_mean"].get<double>(),
+      base_run()["mu_s_mean"].get<double>(), s["energy_balance_error"].get<double>(),
+      s["sigma_n_rel_error"].get<double>(), s["sigma_n_max_rel_deviation"].get<double>());
+  EXPECT_LT(s["energy_balance_error"].get<double>(), 1e-4);
+  EXPECT_LT(std::abs(s["mu_consistency"].get<double>()), 0.01);
+  EXPECT_LT(std::abs(s["sigma_n_rel_error"].get<double>()), 0.05);
+  EXPECT_LT(s["sigma_n_max_rel_deviation"].get<double>(), 0.1);
+  EXPECT_LT(s["inertial_number"].get<double>(), 5e-3);
+  // Friction is a property of mu_p, mu_r and the packing, not of the spring law: the same
+  // specimen size and seed give a slip friction close to the walton_braun run's.
+  EXPECT_NEAR(s["mu_s_mean"].get<double>(), base_run()["mu_s_mean"].get<double>(), 0.15);
+}
+
 // The summary's error estimates, redone from series.h5 by the table above: the same sem
 // at the reported block length, the block length the documented rule picks from that
 // table (the first with 4+ blocks and B^3 > 2 n (sem_B / sem_1)^4, else the longest with
