@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "gransweep/compiled_contact_models.hpp"
@@ -51,6 +52,19 @@ TEST(ContactModels, SchemaEnumsAreTheRegistrysNames) {
   expect_schema_lists<NormalModels>("normal");
   expect_schema_lists<TangentialModels>("tangential");
   expect_schema_lists<TwistingModels>("twisting");
+}
+
+// The schema's contact keys are the model selectors, the law's own damping, and exactly the
+// keys the models declare (model_params.hpp): a model's new key must reach the schema, and
+// a schema key no model reads would be accepted and ignored everywhere.
+TEST(ContactModels, SchemaContactKeysAreTheModelsDeclarations) {
+  const Json schema = Json::parse(schemas::kSceneSchema);
+  std::set<std::string> in_schema;
+  for (const auto& [key, _] : schema["properties"]["contact"]["properties"].items())
+    in_schema.insert(key);
+  std::set<std::string> expected = {"normal", "tangential", "twisting", "damping"};
+  for (const std::string& key : declared_contact_keys()) expected.insert(key);
+  EXPECT_EQ(in_schema, expected);
 }
 
 // int_0^1 dx / sqrt(1 - x^(5/2)), the Hertz contact-time integral: t_c = 2 I delta_max / v.
