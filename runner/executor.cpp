@@ -185,7 +185,7 @@ class Runner {
                                 "queues them again)"
                               : "")
               << "\n";
-    return 0;
+    return c["failed"] > 0 ? exit_code::kJobsFailed : exit_code::kDone;
   }
 
   // Stops every worker without writing their outcome (the database takes no writes), then

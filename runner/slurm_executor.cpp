@@ -114,12 +114,15 @@ class SlurmRunner {
     if (stop_signal()) {
       std::cerr << "dem-sweep: stopped by signal " << stop_signal() << "; " << c.at("running")
                 << " jobs stay with Slurm: the next dem-sweep run --executor slurm adopts them\n";
-      return 130;
+      return exit_code::kStoppedBySignal;
     }
     std::cerr << "dem-sweep: finished: " << c.at("done") << " done, " << c.at("failed") << " failed"
               << (c.at("cancelled") ? ", " + std::to_string(c.at("cancelled")) + " cancelled" : "")
+              << (c.at("failed") ? " (dem-sweep status lists the failures, dem-sweep retry "
+                                   "queues them again)"
+                                 : "")
               << "\n";
-    return 0;
+    return c.at("failed") > 0 ? exit_code::kJobsFailed : exit_code::kDone;
   }
 
  private:

@@ -12,6 +12,16 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 
 
+def exit_code(name):
+    """An exit code by its name in core/include/gransweep/exit_codes.hpp (written once
+    there), e.g. exit_code("kJobsFailed")."""
+    text = (ROOT / "core/include/gransweep/exit_codes.hpp").read_text()
+    match = re.search(r"constexpr int " + name + r" = (\d+);", text)
+    if not match:
+        raise KeyError(f"{name} is not an integer exit code in exit_codes.hpp")
+    return int(match.group(1))
+
+
 FREE_BASE = {
     "kind": "free",
     "box": {"size": [0.002, 0.002, 0.002], "periodic": [True, True, True]},

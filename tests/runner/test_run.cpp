@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "gransweep/exit_codes.hpp"
 #include "runner_test_support.hpp"
 
 namespace {
@@ -568,7 +569,7 @@ TEST(DemSweepRun, InvalidJobFailsAndRetryRequeues) {
   submit(write_spec(dir, "bad", bad, {{"/contact/mu_p", {0.3}}}), db, dir);
   submit(write_spec(dir, "good", free_base(), {{"/contact/mu_p", {0.3}}}), db, dir);
   auto r = dem_sweep("run --db " + quoted(db.string()) + " --workers 2", dir.path());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, gransweep::exit_code::kJobsFailed) << r.err;
   EXPECT_NE(r.err.find("finished: 1 done, 1 failed"), std::string::npos) << r.err;
   Db d(db);
   const std::string job = "(SELECT job_hash FROM campaign_jobs WHERE campaign_id = 1)";
@@ -597,7 +598,7 @@ TEST(DemSweepRun, InvalidJobFailsAndRetryRequeues) {
   EXPECT_EQ(r.exit_code, 2);
   // It fails the same way again, once.
   r = dem_sweep("run --db " + quoted(db.string()) + " --campaign 1 --quiet", dir.path());
-  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.exit_code, gransweep::exit_code::kJobsFailed) << r.err;
   EXPECT_EQ(d.text("SELECT state || ' ' || attempts FROM jobs WHERE hash = " + job), "failed 1");
 }
 
@@ -693,7 +694,7 @@ TEST(DemSweepRun, InvalidJobHashInTheDatabaseIsNotUsedAsAPath) {
     d.rows("UPDATE jobs SET hash = '../../escape'");
   }
   auto r = dem_sweep("run --db " + quoted(db.string()) + " --quiet", dir.path());
-  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.exit_code, gransweep::exit_code::kJobsFailed) << r.err;
   Db d(db);
   EXPECT_EQ(d.text("SELECT state FROM jobs"), "failed");
   EXPECT_NE(d.text("SELECT error FROM jobs").find("invalid job hash \"../../escape\""),
@@ -720,7 +721,7 @@ TEST(DemSweepRun, RetryPolicyAndUnreadableSummary) {
   auto r =
       dem_sweep("run --db " + quoted(db.string()) + " --quiet --dem-run " + quoted(fake.string()),
                 dir.path());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, gransweep::exit_code::kJobsFailed) << r.err;
   Db d(db);
   const auto rows = d.rows(
       "SELECT json_extract(c.params_json, '$.\"/contact/mu_p\"'), j.state, j.attempts, "

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "gransweep/exit_codes.hpp"
 #include "runner_test_support.hpp"
 
 namespace {
@@ -110,7 +111,7 @@ TEST(SharedSpecimen, FailedSpecimenJobFailsItsRunJobs) {
         "WHERE role = 'specimen'");
   }
   auto r = dem_sweep("run --db " + quoted(db.string()) + " --workers 2 --quiet", dir.path());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, gransweep::exit_code::kJobsFailed) << r.err;
   Db d(db);
   const std::string spec_hash = d.text("SELECT hash FROM jobs WHERE role = 'specimen'");
   EXPECT_EQ(d.text("SELECT state FROM jobs WHERE role = 'specimen'"), "failed");

@@ -11,6 +11,9 @@ constexpr int kDone = 0;
 constexpr int kOther = 1;             // anything else: I/O, a damaged database, a bug
 constexpr int kInvalidInput = 2;      // bad input, named by its JSON pointer or option
 constexpr int kNumericalFailure = 3;  // dem-run: the run went unstable (step, particle, cause)
+// dem-sweep run: every job ran or was given up, and some in its scope failed (dem-sweep
+// status lists them, dem-sweep retry queues them again), so scripts and CI can tell.
+constexpr int kJobsFailed = 4;
 // dem-sweep run: the database's file system is full; EX_TEMPFAIL, a failure that goes away
 // once space is freed (the jobs are pending again).
 constexpr int kDiskFull = EX_TEMPFAIL;
