@@ -39,7 +39,7 @@ target_link_libraries(dem-sweep PRIVATE gransweep_runner CLI11::CLI11)
 # Queries over the generated views results_by_params and results_by_point (dem-sweep
 # query); Boost.Math (header-only) gives the t quantiles of the point intervals.
 find_package(Boost 1.74 REQUIRED)
-target_sources(gransweep_runner PRIVATE results_view.cpp point_view.cpp t_quantile.cpp
+target_sources(gransweep_runner PRIVATE results_view.cpp result_columns.cpp point_view.cpp t_quantile.cpp
                                         where_parser.cpp query.cpp)
 target_link_libraries(gransweep_runner PRIVATE Boost::headers)
 target_sources(dem-sweep PRIVATE query_command.cpp)

@@ -10,6 +10,7 @@
 #include "gransweep/message_text.hpp"
 #include "gransweep/runner_embedded.hpp"
 #include "gransweep/shear_series.hpp"
+#include "result_columns.hpp"
 #include "results_view.hpp"
 #include "sweep_spec.hpp"
 
@@ -276,6 +277,7 @@ CampaignDb CampaignDb::open(const std::string& path, bool read_only) {
     // Read again inside the transaction: another process may have just upgraded it.
     if (scalar(db, "PRAGMA user_version") < kSchemaVersion) {
       add_missing_columns(out);
+      add_result_columns(out);
       if (scalar(db, "SELECT count(*) FROM sqlite_schema WHERE name = 'results_by_params'")) {
         refresh_results_view(db);  // they list the results columns
       }
@@ -283,6 +285,7 @@ CampaignDb CampaignDb::open(const std::string& path, bool read_only) {
     }
     t.commit();
   }
+  out.add_new_result_columns();
   return out;
 }
 
@@ -306,7 +309,24 @@ void CampaignDb::exec(const char* sql) {
 void CampaignDb::init_schema() {
   Transaction t(*this);
   // Checked again inside the transaction: another process may have just created it.
-  if (scalar(db_, "PRAGMA user_version") == 0) exec(embedded::kSchemaSql);
+  if (scalar(db_, "PRAGMA user_version") == 0) {
+    exec(embedded::kSchemaSql);
+    add_result_columns(*this);
+  }
+  t.commit();
+}
+
+void CampaignDb::add_new_result_columns() {
+  // Cheap when nothing is new (one pragma_table_info); the transaction only when needed.
+  std::set<std::string> have = columns_of(db_, "results");
+  bool complete = true;
+  for (const ResultColumn& c : result_columns()) complete = complete && have.count(c.name) > 0;
+  if (complete) return;
+  Transaction t(*this);
+  if (add_result_columns(*this) &&
+      scalar(db_, "SELECT count(*) FROM sqlite_schema WHERE name = 'results_by_params'")) {
+    refresh_results_view(db_);
+  }
   t.commit();
 }
 

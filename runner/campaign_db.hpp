@@ -1,4 +1,5 @@
-// The campaign database (runner/schema.sql, schema version 3): SQLite in WAL mode with a
+// The campaign database (runner/schema.sql, schema version kSchemaVersion, and the results
+// columns of result_columns.hpp): SQLite in WAL mode with a
 // 5 s busy timeout; every write is one short BEGIN IMMEDIATE ... COMMIT transaction.
 #pragma once
 
@@ -16,7 +17,7 @@ namespace gransweep::runner {
 
 struct Sweep;
 
-constexpr int kSchemaVersion = 4;
+constexpr int kSchemaVersion = 5;
 
 // The code version compiled into this binary (git describe at configure time).
 const char* code_version();
@@ -120,6 +121,8 @@ class CampaignDb {
  private:
   explicit CampaignDb(sqlite3* db) : db_(db) {}
   void init_schema();
+  // Appends (and fills) the results columns a statistic new to the summary schema adds.
+  void add_new_result_columns();
   sqlite3* db_ = nullptr;
 };
 

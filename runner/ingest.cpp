@@ -9,32 +9,12 @@
 #include "gransweep/json_input.hpp"
 #include "gransweep/message_text.hpp"
 #include "gransweep/run_outputs.hpp"
+#include "result_columns.hpp"
 #include "results_view.hpp"
 #include "run_dir_file.hpp"
 
 namespace gransweep::runner {
 namespace {
-
-// The summary value a results column holds: the flat key of that name or, for
-// "<object>_<key>" (energy_fraction_normal), summary[object][key].
-const nlohmann::json* summary_value(const nlohmann::json& s, const std::string& column) {
-  if (auto it = s.find(column); it != s.end()) return &*it;
-  for (std::size_t cut = column.find('_'); cut != std::string::npos;
-       cut = column.find('_', cut + 1)) {
-    auto obj = s.find(column.substr(0, cut));
-    if (obj == s.end() || !obj->is_object()) continue;
-    auto it = obj->find(column.substr(cut + 1));
-    if (it != obj->end()) return &*it;
-  }
-  return nullptr;
-}
-
-std::vector<std::string> result_columns(CampaignDb& db) {
-  std::vector<std::string> out;
-  Statement info(db.handle(), "SELECT name FROM pragma_table_info('results') ORDER BY cid");
-  while (info.step()) out.push_back(info.column_text(0));
-  return out;
-}
 
 std::string string_at(const nlohmann::json& j, const char* a, const char* b) {
   auto o = j.find(a);
@@ -77,11 +57,13 @@ RunSummary read_summary(const std::filesystem::path& run_dir) {
 void ingest_summary(CampaignDb& db, const std::string& job_hash, const std::string& scene_json,
                     const RunSummary& summary) {
   const nlohmann::json& s = summary.json;
-  std::string cols, marks;
-  const std::vector<std::string> columns = result_columns(db);
-  for (const std::string& c : columns) {
-    cols += (cols.empty() ? "" : ", ") + sql_identifier(c);  // names from the file's schema
-    marks += marks.empty() ? "?" : ", ?";
+  // The generated columns (result_columns.hpp), which CampaignDb::open has made sure the
+  // table holds, after the job and the whole summary.
+  const std::vector<ResultColumn>& columns = result_columns();
+  std::string cols = "job_hash, summary_json", marks = "?, ?";
+  for (const ResultColumn& c : columns) {
+    cols += ", " + sql_identifier(c.name);
+    marks += ", ?";
   }
   // The job's scene from the database (strictly parsed by run_scene when the job was
   // planned); only specimen.seed is read, and nothing here recurses into it.
@@ -100,28 +82,9 @@ void ingest_summary(CampaignDb& db, const std::string& job_hash, const std::stri
   if (!specimen_job) {
     const std::string sql = "INSERT OR REPLACE INTO results(" + cols + ") VALUES (" + marks + ")";
     Statement insert(db.handle(), sql.c_str());
-    for (std::size_t i = 0; i < columns.size(); ++i) {
-      const int pos = static_cast<int>(i) + 1;
-      const std::string& c = columns[i];
-      if (c == "job_hash") {
-        insert.bind(pos, job_hash);
-      } else if (c == "summary_json") {
-        insert.bind(pos, summary.text);
-      } else {
-        const nlohmann::json* v = summary_value(s, c);
-        if (v == nullptr || v->is_null() || v->is_object() || v->is_array()) {
-          insert.bind_null(pos);
-        } else if (v->is_string()) {
-          insert.bind(pos, v->get<std::string>());
-        } else if (v->is_boolean()) {
-          insert.bind(pos, static_cast<long long>(v->get<bool>()));
-        } else if (v->is_number_float()) {
-          insert.bind_double(pos, v->get<double>());
-        } else {
-          insert.bind(pos, v->get<long long>());
-        }
-      }
-    }
+    insert.bind(1, job_hash).bind(2, summary.text);
+    for (std::size_t i = 0; i < columns.size(); ++i)
+      bind_result_value(insert, static_cast<int>(i) + 3, columns[i], s);
     insert.run();
   }
   {

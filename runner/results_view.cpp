@@ -6,6 +6,7 @@
 
 #include "campaign_db.hpp"
 #include "point_view.hpp"
+#include "result_columns.hpp"
 
 namespace gransweep::runner {
 namespace {
@@ -99,12 +100,20 @@ std::string param_column_name(const std::string& pointer) {
 }
 
 std::vector<std::string> results_columns(sqlite3* db) {
+  const std::vector<std::string> table =
+      first_column(db, "SELECT name FROM pragma_table_info('results') ORDER BY cid");
+  if (table.empty()) throw DbError("the database has no results table");
+  const std::set<std::string> present(table.begin(), table.end());
+  // The generated order, whatever order the columns were added to this file in, then any
+  // column of an older schema that the summary no longer has (so nothing stored vanishes).
   std::vector<std::string> out;
-  for (std::string& name :
-       first_column(db, "SELECT name FROM pragma_table_info('results') ORDER BY cid")) {
-    if (name != "job_hash" && name != "summary_json") out.push_back(std::move(name));
+  std::set<std::string> listed = {"job_hash", "summary_json"};
+  for (const ResultColumn& c : result_columns()) {
+    if (present.count(c.name)) out.push_back(c.name);
+    listed.insert(c.name);
   }
-  if (out.empty()) throw DbError("the database has no results table");
+  for (const std::string& name : table)
+    if (!listed.count(name)) out.push_back(name);
   return out;
 }
 

@@ -1,7 +1,7 @@
--- gransweep campaign database, schema version 4 (PRAGMA user_version = 4). Older
+-- gransweep campaign database, schema version 5 (PRAGMA user_version = 5). Older
 -- databases are upgraded in place by the first command that writes them: version 1 by
--- adding jobs.slurm_job, versions 1 to 3 by adding the results columns they lack (those
--- after summary_json).
+-- adding jobs.slurm_job, versions 1 to 4 by the generated results columns they lack
+-- (filled from summary_json) and, for 1 to 4, the rename of energy_fraction_<mode>.
 -- Created by dem-sweep on first use; WAL mode, busy timeout 5 s. Only dem-sweep commands
 -- write it, each in a short BEGIN IMMEDIATE ... COMMIT transaction.
 
@@ -49,55 +49,19 @@ CREATE TABLE campaign_jobs (
   PRIMARY KEY (campaign_id, job_hash)
 ) WITHOUT ROWID;
 
--- The flat numeric statistics of a done job's summary.json, one column each, and the
--- whole summary beside them. The columns after summary_json came with schemas 3 (to
--- window_before_steady_state) and 4 (the layer structure), last so that a created and
--- an upgraded database have the same column order. The summary's
--- warnings sentences stay in summary_json ($.warnings); window_before_steady_state is 1
--- when the steady window starts before steady_from_detected (NULL for cyclic runs).
+-- A done job's statistics, one column each, and its whole summary.json. The statistic
+-- columns are not listed here: they are generated from schemas/summary.schema.json
+-- (runner/result_columns.hpp: every scalar of a summary outside provenance and outputs,
+-- named by its path with dots, e.g. mu_s_mean, energy.dissipated.normal) and appended
+-- after these two by the first command that writes the database; a statistic new to the
+-- summary schema is appended the same way and filled from each row's summary_json.
+-- Schema 5 renamed the energy_fraction_<mode> columns of schemas 1-4 to
+-- energy_fraction.<mode>. The summary's warnings sentences stay in summary_json
+-- ($.warnings); window_before_steady_state is 1 when the steady window starts before
+-- steady_from_detected (NULL for cyclic runs).
 CREATE TABLE results (
   job_hash                   TEXT PRIMARY KEY REFERENCES jobs(hash),
-  mu_s_mean                  REAL,
-  mu_s_std                   REAL,
-  mu_s_sem                   REAL,
-  mu_e_mean                  REAL,
-  mu_e_std                   REAL,
-  mu_e_sem                   REAL,
-  mu_d_mean                  REAL,
-  mu_d_std                   REAL,
-  mu_d_sem                   REAL,
-  mu_stored_mean             REAL,
-  mu_consistency             REAL,
-  energy_balance_error       REAL,
-  energy_fraction_normal     REAL,
-  energy_fraction_tangential REAL,
-  energy_fraction_rolling    REAL,
-  energy_fraction_twisting   REAL,
-  damping_fraction           REAL,
-  inertial_number            REAL,
-  coordination               REAL,
-  sliding_fraction           REAL,
-  sigma_n_mean               REAL,
-  sigma_n_rel_error          REAL,
-  mu_s_peak                  REAL,
-  mu_s_peak_strain           REAL,
-  particles                  INTEGER,
-  steps                      INTEGER,
-  dt                         REAL,
-  wall_seconds               REAL,
-  regime                     TEXT,
-  summary_json               TEXT,
-  mu_s_neff                  REAL,
-  mu_e_neff                  REAL,
-  mu_d_neff                  REAL,
-  mu_stored_std              REAL,
-  mu_stored_sem              REAL,
-  mu_stored_neff             REAL,
-  steady_from_detected       REAL,
-  window_before_steady_state INTEGER,
-  solid_fraction             REAL,
-  coordination_backbone      REAL,
-  rattler_fraction           REAL
+  summary_json               TEXT
 );
 
 -- Where and with what each result was produced.
@@ -120,8 +84,9 @@ CREATE TABLE provenance (
 --     and ~1, ~0 unescaped: "contact.mu_p" = json_extract(params_json, '$."/contact/mu_p"'),
 --     "contact.mu_r", "loading.shear_velocity", "specimen.seed" (repeats), ...; NULL in the
 --     rows of a campaign that does not sweep it,
---   then every results column but summary_json ("mu_s_mean", "mu_e_mean", ...), NULL for
---     a done job without a results row.
+--   then every results column but summary_json, in the generated order (result_columns.hpp:
+--     "mu_s_mean", ..., "energy.dissipated.normal", ...), NULL for a done job without a
+--     results row.
 -- Names with dots must be quoted in SQL: SELECT "contact.mu_p", mu_s_mean FROM
 -- results_by_params WHERE "contact.mu_r" = 0. The view reads jobs and results live, so
 -- only a new parameter needs a refresh. dem-sweep query reads the same SELECT directly
@@ -145,4 +110,4 @@ CREATE INDEX jobs_by_state ON jobs(state);
 CREATE INDEX jobs_by_dependency ON jobs(depends_on);
 CREATE INDEX campaign_jobs_by_job ON campaign_jobs(job_hash);
 
-PRAGMA user_version = 4;
+PRAGMA user_version = 5;

@@ -4,10 +4,12 @@ set(GRANSWEEP_SCHEMA_HEADER ${CMAKE_CURRENT_BINARY_DIR}/gransweep/embedded_schem
 add_custom_command(
   OUTPUT ${GRANSWEEP_SCHEMA_HEADER}
   COMMAND ${CMAKE_COMMAND} -DOUT=${GRANSWEEP_SCHEMA_HEADER}
-          -DSCHEMAS=${CMAKE_CURRENT_SOURCE_DIR}/scene.schema.json
+          "-DSCHEMAS=${CMAKE_CURRENT_SOURCE_DIR}/scene.schema.json$<SEMICOLON>${CMAKE_CURRENT_SOURCE_DIR}/summary.schema.json"
           -P ${CMAKE_SOURCE_DIR}/cmake/embed_schemas.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scene.schema.json ${CMAKE_SOURCE_DIR}/cmake/embed_schemas.cmake
-  COMMENT "Embedding JSON schemas")
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scene.schema.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/summary.schema.json ${CMAKE_SOURCE_DIR}/cmake/embed_schemas.cmake
+  COMMENT "Embedding JSON schemas"
+  VERBATIM)
 add_custom_target(gransweep_schemas DEPENDS ${GRANSWEEP_SCHEMA_HEADER})
 add_library(gransweep_schema_headers INTERFACE)
 add_dependencies(gransweep_schema_headers gransweep_schemas)

@@ -140,7 +140,9 @@ TEST(DemSweepSubmit, SchemaTwoDatabaseIsUpgraded) {
   std::string created_columns, hash;
   {
     Db db(dir / "c.db");
-    created_columns = db.text("SELECT group_concat(name) FROM pragma_table_info('results')");
+    created_columns = db.text(
+        "SELECT group_concat(name) FROM (SELECT name FROM pragma_table_info('results') "
+        "ORDER BY name)");
     db.exec("DROP VIEW results_by_params");  // a view's columns cannot be dropped
     db.exec("DROP VIEW results_by_point");   // nor those it reads (and schema 2 had none)
     for (const char* c : kColumnsAfterSchemaTwo) {
@@ -166,7 +168,9 @@ TEST(DemSweepSubmit, SchemaTwoDatabaseIsUpgraded) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   Db db(dir / "c.db");
   EXPECT_EQ(db.scalar("PRAGMA user_version"), gransweep::runner::kSchemaVersion);
-  EXPECT_EQ(db.text("SELECT group_concat(name) FROM pragma_table_info('results')"),
+  // The same columns (appended in another order: the views list them in the generated one).
+  EXPECT_EQ(db.text("SELECT group_concat(name) FROM (SELECT name FROM "
+                    "pragma_table_info('results') ORDER BY name)"),
             created_columns);
   EXPECT_EQ(db.text("SELECT type FROM pragma_table_info('results') "
                     "WHERE name = 'window_before_steady_state'"),

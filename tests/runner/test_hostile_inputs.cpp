@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign_db.hpp"
 #include "runner_test_support.hpp"
 
 namespace {
@@ -314,7 +315,7 @@ TEST(HostileInputs, RelabelledDatabaseIsUpgradedIdempotently) {
                              dir.path());
     EXPECT_EQ(r.exit_code, 0) << r.err;
     Db db(dir / "c.db");
-    EXPECT_EQ(db.scalar("PRAGMA user_version"), 4);
+    EXPECT_EQ(db.scalar("PRAGMA user_version"), gransweep::runner::kSchemaVersion);
     EXPECT_EQ(db.text("SELECT group_concat(name) FROM pragma_table_info('jobs')") + "|" +
                   db.text("SELECT group_concat(name) FROM pragma_table_info('results')"),
               columns);

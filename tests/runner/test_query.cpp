@@ -12,6 +12,7 @@
 
 #include "campaign_db.hpp"
 #include "query.hpp"
+#include "result_columns.hpp"
 #include "results_view.hpp"
 #include "runner_test_support.hpp"
 
@@ -161,12 +162,10 @@ TEST_F(QueryTest, ViewHasParameterColumnsAndOneRowPerDoneJob) {
   EXPECT_EQ(names[1], "job_hash");
   EXPECT_EQ(names[2], "contact.mu_p");
   EXPECT_EQ(names[3], "contact.mu_r");
-  EXPECT_EQ(names[4], "mu_s_mean");
-  // Every results column but job_hash and summary_json follows.
-  const Rows results = db.rows(
-      "SELECT name FROM pragma_table_info('results') WHERE name NOT IN ('job_hash', "
-      "'summary_json') ORDER BY cid");
-  EXPECT_EQ(Rows(names.begin() + 4, names.end()), results);
+  // Every generated results column follows, in the summary schema's order.
+  Rows generated;
+  for (const auto& c : gransweep::runner::result_columns()) generated.push_back(c.name);
+  EXPECT_EQ(Rows(names.begin() + 4, names.end()), generated);
 
   complete_all();
   db.exec("UPDATE jobs SET state = 'failed' WHERE hash = '" + db.job("0.8", "0.4") + "'");
@@ -335,7 +334,7 @@ TEST_F(QueryTest, UnknownColumnsAndColumnSubset) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.out, "");
   EXPECT_NE(r.err.find("error: --columns: unknown column \"nope\" (known columns: campaign_id, "
-                       "job_hash, contact.mu_p, contact.mu_r, mu_s_mean, "),
+                       "job_hash, contact.mu_p, contact.mu_r, kind, particles, "),
             std::string::npos)
       << r.err;
   EXPECT_EQ(r.err.find("summary_json"), std::string::npos);

@@ -411,10 +411,15 @@ TEST(DemSweepRun, ShearJobAndResumeFromCheckpoint) {
     EXPECT_EQ(d.real(std::string("SELECT ") + c + where), s[c].get<double>()) << c;
   }
   for (const char* mode : {"normal", "tangential", "rolling", "twisting"}) {
-    EXPECT_EQ(d.real(std::string("SELECT energy_fraction_") + mode + where),
+    EXPECT_EQ(d.real(std::string("SELECT \"energy_fraction.") + mode + "\"" + where),
               s["energy_fraction"][mode].get<double>())
         << mode;
+    EXPECT_EQ(d.real(std::string("SELECT \"energy.dissipated.") + mode + "\"" + where),
+              s["energy"]["dissipated"][mode].get<double>())
+        << mode;
   }
+  for (const char* c : {"mu_stored_sem", "sigma_n_max_rel_deviation"})
+    EXPECT_EQ(d.real(std::string("SELECT ") + c + where), s[c].get<double>()) << c;
   for (const char* c :
        {"mu_s_sem", "mu_s_neff", "mu_d_neff", "mu_stored_sem", "steady_from_detected"}) {
     EXPECT_EQ(d.real(std::string("SELECT ") + c + where), s[c].get<double>()) << c;
