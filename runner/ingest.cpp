@@ -5,8 +5,10 @@
 #include <vector>
 
 #include "campaign_db.hpp"
+#include "gransweep/embedded_schemas.hpp"
 #include "gransweep/errors.hpp"
 #include "gransweep/json_input.hpp"
+#include "gransweep/json_schema.hpp"
 #include "gransweep/message_text.hpp"
 #include "gransweep/run_outputs.hpp"
 #include "result_columns.hpp"
@@ -44,6 +46,14 @@ RunSummary read_summary(const std::filesystem::path& run_dir) {
     if (!out.json.contains(key)) {
       throw SummaryError(prefix + path.string() + ": no \"" + key + "\" (not a run summary)");
     }
+  }
+  // The contract itself: the result columns and every reader rely on it.
+  if (const auto errors = validate_against_schema(out.json, schemas::kSummarySchema);
+      !errors.empty()) {
+    throw SummaryError(
+        prefix + path.string() +
+        ": does not hold to summary.schema.json: " + echoed(errors.front()) +
+        (errors.size() > 1 ? " (and " + std::to_string(errors.size() - 1) + " more)" : ""));
   }
   // The files the run wrote must be there as it wrote them (a disk fault, a truncating
   // copy, a stray write would otherwise be ingested as a good result).

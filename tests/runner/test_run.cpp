@@ -740,3 +740,30 @@ TEST(DemSweepRun, RetryPolicyAndUnreadableSummary) {
   EXPECT_EQ(rows[1][4].rfind("summary.json missing or unreadable: ", 0), 0u) << rows[1][4];
   EXPECT_EQ(d.scalar("SELECT count(*) FROM results"), 0);
 }
+
+// A summary that parses and looks like one but breaks summary.schema.json (a statistic of
+// the wrong type) is not ingested: the job fails at once, naming the field.
+TEST(DemSweepRun, SummaryThatBreaksTheSummarySchemaIsNotIngested) {
+  ScratchDir dir;
+  const fs::path db = dir / "c.db";
+  submit(write_spec(dir, "one", free_base(), {{"/contact/mu_p", {0.1}}}), db, dir);
+  fs::create_directories(dir / "fake");
+  const fs::path fake = dir / "fake" / "dem-run";
+  // The real run, then its summary with "particles" as a string.
+  write_file(fake, "#!/bin/sh\n\"" + std::string(DEM_RUN_PATH) +
+                       "\" \"$@\" || exit $?\n"
+                       "sed -i 's/\"particles\": *[0-9]*/\"particles\": \"two\"/' "
+                       "\"$3/summary.json\"\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  auto r =
+      dem_sweep("run --db " + quoted(db.string()) + " --quiet --dem-run " + quoted(fake.string()),
+                dir.path());
+  EXPECT_EQ(r.exit_code, gransweep::exit_code::kJobsFailed) << r.err;
+  Db d(db);
+  EXPECT_EQ(d.text("SELECT state FROM jobs"), "failed");
+  EXPECT_EQ(d.scalar("SELECT attempts FROM jobs"), 1);
+  const std::string error = d.text("SELECT error FROM jobs");
+  EXPECT_NE(error.find("does not hold to summary.schema.json: /particles"), std::string::npos)
+      << error;
+  EXPECT_EQ(d.scalar("SELECT count(*) FROM results"), 0);
+}
