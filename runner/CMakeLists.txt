@@ -20,6 +20,7 @@ add_custom_command(
 add_custom_target(gransweep_runner_embed DEPENDS ${GRANSWEEP_RUNNER_EMBED})
 
 add_library(gransweep_runner
+  sqlite_statement.cpp
   resolved_scene.cpp
   sweep_spec.cpp
   precision.cpp

@@ -19,11 +19,6 @@ namespace {
 
 const char* const kStates[] = {"pending", "running", "done", "failed", "cancelled"};
 
-[[noreturn]] void fail(sqlite3* db, const std::string& what) {
-  throw DbError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"),
-                db ? sqlite3_extended_errcode(db) : SQLITE_NOMEM);
-}
-
 long long scalar(sqlite3* db, const char* sql) {
   Statement s(db, sql);
   return s.step() ? s.column_int(0) : 0;
@@ -56,7 +51,7 @@ std::vector<std::pair<std::string, SchemaColumns>> schema_tables() {
   std::vector<std::pair<std::string, SchemaColumns>> tables;
   try {
     if (sqlite3_exec(fresh, embedded::kSchemaSql, nullptr, nullptr, nullptr) != SQLITE_OK) {
-      fail(fresh, "cannot create the schema in memory");
+      throw_db_error(fresh, "cannot create the schema in memory");
     }
     Statement names(fresh,
                     "SELECT name FROM sqlite_schema WHERE type = 'table' AND name NOT LIKE "
@@ -118,81 +113,8 @@ std::string damage(sqlite3* db) {
 
 }  // namespace
 
-bool DbError::disk_full() const {
-  return (sqlite_code_ & 0xff) == SQLITE_FULL;
-}
-
 const char* code_version() {
   return GRANSWEEP_CODE_VERSION;
-}
-
-// ---- Statement ---------------------------------------------------------------------------
-
-Statement::Statement(sqlite3* db, const char* sql) : db_(db) {
-  if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) {
-    // The statement's opening words only: some SQL is generated (never shown whole).
-    fail(db, "cannot prepare \"" + clipped(sql, 60) + "\"");
-  }
-}
-
-Statement::~Statement() {
-  sqlite3_finalize(stmt_);
-}
-
-Statement& Statement::bind(int i, const std::string& v) {
-  if (sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT) !=
-      SQLITE_OK) {
-    fail(db_, "cannot bind a parameter");
-  }
-  return *this;
-}
-
-Statement& Statement::bind(int i, long long v) {
-  if (sqlite3_bind_int64(stmt_, i, v) != SQLITE_OK) fail(db_, "cannot bind a parameter");
-  return *this;
-}
-
-Statement& Statement::bind_double(int i, double v) {
-  if (sqlite3_bind_double(stmt_, i, v) != SQLITE_OK) fail(db_, "cannot bind a parameter");
-  return *this;
-}
-
-Statement& Statement::bind_null(int i) {
-  if (sqlite3_bind_null(stmt_, i) != SQLITE_OK) fail(db_, "cannot bind a parameter");
-  return *this;
-}
-
-bool Statement::step() {
-  const int rc = sqlite3_step(stmt_);
-  if (rc == SQLITE_ROW) return true;
-  if (rc == SQLITE_DONE) return false;
-  fail(db_, "cannot run \"" + clipped(sqlite3_sql(stmt_), 60) + "\"");
-}
-
-void Statement::reset() {
-  sqlite3_reset(stmt_);
-  sqlite3_clear_bindings(stmt_);
-}
-
-void Statement::run() {
-  while (step()) {
-  }
-  reset();
-}
-
-long long Statement::column_int(int i) const {
-  return sqlite3_column_int64(stmt_, i);
-}
-
-std::string Statement::column_text(int i) const {
-  const auto* text = sqlite3_column_text(stmt_, i);
-  return text ? std::string(reinterpret_cast<const char*>(text),
-                            static_cast<std::size_t>(sqlite3_column_bytes(stmt_, i)))
-              : std::string();
-}
-
-bool Statement::column_null(int i) const {
-  return sqlite3_column_type(stmt_, i) == SQLITE_NULL;
 }
 
 // ---- CampaignDb --------------------------------------------------------------------------
@@ -225,7 +147,7 @@ CampaignDb CampaignDb::open(const std::string& path, bool read_only) {
     rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
   }
   CampaignDb out(db);  // closes db whatever happens next
-  if (rc != SQLITE_OK) fail(db, "cannot open the database \"" + shown + "\"");
+  if (rc != SQLITE_OK) throw_db_error(db, "cannot open the database \"" + shown + "\"");
   sqlite3_busy_timeout(db, 5000);
   // A database file may come from elsewhere: its schema (views, triggers) gets no
   // functions with side effects, and SQL cannot corrupt the file on purpose.

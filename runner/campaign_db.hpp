@@ -10,8 +10,7 @@
 #include <string>
 #include <vector>
 
-struct sqlite3;
-struct sqlite3_stmt;
+#include "sqlite_statement.hpp"
 
 namespace gransweep::runner {
 
@@ -21,43 +20,6 @@ constexpr int kSchemaVersion = 5;
 
 // The code version compiled into this binary (git describe at configure time).
 const char* code_version();
-
-// A database problem (cannot open, not a campaign database, SQL error), with SQLite's
-// result code when it came from SQLite.
-class DbError : public std::runtime_error {
- public:
-  explicit DbError(const std::string& what, int sqlite_code = 0)
-      : std::runtime_error(what), sqlite_code_(sqlite_code) {}
-  // The database's file system (or quota) is full: SQLITE_FULL.
-  bool disk_full() const;
-
- private:
-  int sqlite_code_;
-};
-
-// A prepared statement; binds by position (1-based), steps, reads columns.
-class Statement {
- public:
-  Statement(sqlite3* db, const char* sql);
-  ~Statement();
-  Statement(const Statement&) = delete;
-  Statement& operator=(const Statement&) = delete;
-
-  Statement& bind(int i, const std::string& v);
-  Statement& bind(int i, long long v);
-  Statement& bind_double(int i, double v);
-  Statement& bind_null(int i);
-  bool step();  // true while a row is available
-  void reset();
-  void run();  // step to completion, then reset
-  long long column_int(int i) const;
-  std::string column_text(int i) const;  // "" for NULL
-  bool column_null(int i) const;
-
- private:
-  sqlite3* db_;
-  sqlite3_stmt* stmt_ = nullptr;
-};
 
 struct SubmitCounts {
   long long campaign_id = 0;

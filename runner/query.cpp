@@ -1,7 +1,5 @@
 #include "query.hpp"
 
-#include <sqlite3.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -18,10 +16,6 @@
 namespace gransweep::runner {
 namespace {
 
-[[noreturn]] void fail(sqlite3* db, const std::string& what) {
-  throw DbError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
-}
-
 // The filter around a 0-based position, on one line, with a caret under it: at most
 // 60 characters before and 20 after, control characters escaped (the caret counts them).
 std::string caret_excerpt(const std::string& text, std::size_t position) {
@@ -34,52 +28,24 @@ std::string caret_excerpt(const std::string& text, std::size_t position) {
   return "  " + head + tail + "\n  " + std::string(head.size(), ' ') + "^";
 }
 
-class Stmt {
- public:
-  Stmt(sqlite3* db, const std::string& sql) : db_(db) {
-    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK) {
-      fail(db, "cannot prepare the query");  // its SQL is generated: never shown
-    }
+void bind_where_value(Statement& s, int i, const WhereValue& v) {
+  if (const auto* n = std::get_if<long long>(&v)) {
+    s.bind(i, *n);
+  } else if (const auto* d = std::get_if<double>(&v)) {
+    s.bind_double(i, *d);
+  } else {
+    s.bind(i, std::get<std::string>(v));
   }
-  ~Stmt() { sqlite3_finalize(stmt_); }
-  Stmt(const Stmt&) = delete;
-  Stmt& operator=(const Stmt&) = delete;
-  sqlite3_stmt* get() const { return stmt_; }
-  bool step() {
-    const int rc = sqlite3_step(stmt_);
-    if (rc == SQLITE_ROW) return true;
-    if (rc == SQLITE_DONE) return false;
-    fail(db_, std::string("cannot run \"") + sqlite3_sql(stmt_) + "\"");
-  }
-  void bind(int i, const WhereValue& v) {
-    int rc;
-    if (const auto* n = std::get_if<long long>(&v)) {
-      rc = sqlite3_bind_int64(stmt_, i, *n);
-    } else if (const auto* d = std::get_if<double>(&v)) {
-      rc = sqlite3_bind_double(stmt_, i, *d);
-    } else {
-      const auto& s = std::get<std::string>(v);
-      rc = sqlite3_bind_text(stmt_, i, s.data(), static_cast<int>(s.size()), SQLITE_TRANSIENT);
-    }
-    if (rc != SQLITE_OK) fail(db_, "cannot bind a parameter");
-  }
-
- private:
-  sqlite3* db_;
-  sqlite3_stmt* stmt_ = nullptr;
-};
+}
 
 // True when the view exists and still compiles against the tables.
 bool view_usable(sqlite3* db, const std::string& view) {
   {
-    Stmt s(db, "SELECT 1 FROM sqlite_schema WHERE type = 'view' AND name = " + sql_literal(view));
+    Statement s(db, "SELECT 1 FROM sqlite_schema WHERE type = 'view' AND name = ?");
+    s.bind(1, view);
     if (!s.step()) return false;
   }
-  sqlite3_stmt* probe = nullptr;
-  const int rc =
-      sqlite3_prepare_v2(db, ("SELECT * FROM " + view + " LIMIT 0").c_str(), -1, &probe, nullptr);
-  sqlite3_finalize(probe);
-  return rc == SQLITE_OK;
+  return Statement::compiles(db, "SELECT * FROM " + view + " LIMIT 0");
 }
 
 // What the query reads from: the view, or the SELECT it would have.
@@ -134,10 +100,10 @@ CampaignDb open_query_db(const std::string& path) {
 }
 
 std::vector<std::string> query_columns(sqlite3* db, bool by_point) {
-  Stmt s(db, "SELECT * FROM " + source(db, by_point) + " LIMIT 0");
+  Statement s(db, "SELECT * FROM " + source(db, by_point) + " LIMIT 0");
   std::vector<std::string> out;
-  const int n = sqlite3_column_count(s.get());
-  for (int i = 0; i < n; ++i) out.emplace_back(sqlite3_column_name(s.get(), i));
+  const int n = s.column_count();
+  for (int i = 0; i < n; ++i) out.push_back(s.column_name(i));
   return out;
 }
 
@@ -177,8 +143,8 @@ QueryResult run_query(sqlite3* db, const QueryOptions& options) {
     }
   }
   if (options.campaign) {
-    Stmt s(db, "SELECT 1 FROM campaigns WHERE id = ?");
-    s.bind(1, WhereValue(*options.campaign));
+    Statement s(db, "SELECT 1 FROM campaigns WHERE id = ?");
+    s.bind(1, static_cast<long long>(*options.campaign));
     if (!s.step()) {
       throw QueryError("--campaign: no campaign " + std::to_string(*options.campaign) +
                        " in the database");
@@ -218,28 +184,26 @@ QueryResult run_query(sqlite3* db, const QueryOptions& options) {
   }
   sql += options.by_point ? ", \"point\"" : ", \"job_hash\"";
 
-  Stmt s(db, sql);
-  for (std::size_t i = 0; i < values.size(); ++i) s.bind(static_cast<int>(i + 1), values[i]);
+  Statement s(db, sql);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    bind_where_value(s, static_cast<int>(i + 1), values[i]);
   const int n = static_cast<int>(result.columns.size());
   while (s.step()) {
     std::vector<QueryCell> row;
     row.reserve(result.columns.size());
     for (int i = 0; i < n; ++i) {
-      switch (sqlite3_column_type(s.get(), i)) {
-        case SQLITE_INTEGER:
-          row.emplace_back(static_cast<long long>(sqlite3_column_int64(s.get(), i)));
+      switch (s.column_type(i)) {
+        case Statement::Type::kInteger:
+          row.emplace_back(s.column_int(i));
           break;
-        case SQLITE_FLOAT:
-          row.emplace_back(sqlite3_column_double(s.get(), i));
+        case Statement::Type::kReal:
+          row.emplace_back(s.column_double(i));
           break;
-        case SQLITE_NULL:
+        case Statement::Type::kNull:
           row.emplace_back(std::monostate{});
           break;
-        default: {
-          const auto* p = static_cast<const char*>(sqlite3_column_blob(s.get(), i));
-          const auto bytes = static_cast<std::size_t>(sqlite3_column_bytes(s.get(), i));
-          row.emplace_back(p ? std::string(p, bytes) : std::string());
-        }
+        default:
+          row.emplace_back(s.column_bytes(i));
       }
     }
     result.rows.push_back(std::move(row));

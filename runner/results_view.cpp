@@ -11,43 +11,18 @@
 namespace gransweep::runner {
 namespace {
 
-[[noreturn]] void fail(sqlite3* db, const std::string& what) {
-  throw DbError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
-}
-
 // Runs a query and collects its first column as text.
 std::vector<std::string> first_column(sqlite3* db, const char* sql) {
-  sqlite3_stmt* stmt = nullptr;
-  if (sqlite3_prepare_v2(db, sql, -1, &stmt, nullptr) != SQLITE_OK) {
-    fail(db, std::string("cannot prepare \"") + sql + "\"");
-  }
+  Statement s(db, sql);
   std::vector<std::string> out;
-  int rc;
-  while ((rc = sqlite3_step(stmt)) == SQLITE_ROW) {
-    const auto* text = sqlite3_column_text(stmt, 0);
-    out.emplace_back(text ? reinterpret_cast<const char*>(text) : "");
-  }
-  sqlite3_finalize(stmt);
-  if (rc != SQLITE_DONE) fail(db, std::string("cannot run \"") + sql + "\"");
+  while (s.step()) out.push_back(s.column_text(0));
   return out;
 }
 
-// Runs exactly one statement: the view's SQL is built from names found in the database,
-// so a quoting mistake must not be able to smuggle in a second statement.
+// Runs exactly one statement (Statement refuses a second one): the view's SQL is built
+// from names found in the database.
 void exec(sqlite3* db, const std::string& sql) {
-  sqlite3_stmt* stmt = nullptr;
-  const char* tail = nullptr;
-  if (sqlite3_prepare_v2(db, sql.c_str(), static_cast<int>(sql.size()), &stmt, &tail) !=
-      SQLITE_OK) {
-    throw DbError("SQL error: " + std::string(sqlite3_errmsg(db)));
-  }
-  const bool single =
-      tail == nullptr || std::string(tail).find_first_not_of(" \n\t;") == std::string::npos;
-  const int rc = single ? sqlite3_step(stmt) : SQLITE_MISUSE;
-  const std::string message = sqlite3_errmsg(db);
-  sqlite3_finalize(stmt);
-  if (!single) throw DbError("SQL error: more than one statement in \"" + sql.substr(0, 80) + "\"");
-  if (rc != SQLITE_DONE && rc != SQLITE_ROW) throw DbError("SQL error: " + message);
+  Statement(db, sql).run();
 }
 
 // The SQL expression reading a pointer's value from c.params_json. SQLite's JSON path
