@@ -467,7 +467,9 @@ class Runner {
   void finish(const Worker& w, int status) {
     const bool exited = WIFEXITED(status);
     const long long code = exited ? WEXITSTATUS(status) : -static_cast<long long>(WTERMSIG(status));
-    if (!exited) remove_partial_files(w.run_dir);  // a killed worker cannot clean up
+    if (!exited)
+      remove_partial_files(w.run_dir);  // a killed worker cannot clean up (also
+                                        // before a cancel, which keeps its state)
     if (w.cancelled) {
       // The user's cancel stands even if the run finished meanwhile: its summary.json
       // stays in the run directory, and a retry or resubmission ingests it unrun.
@@ -498,10 +500,7 @@ class Runner {
       mark(w.hash, "pending", code, tail, /*undo_claim=*/true);
       return;
     }
-    // A failed resume may be the checkpoint's fault: the next attempt starts afresh.
-    std::error_code ec;
-    if (w.resumed) fs::remove(w.run_dir / "checkpoint.h5", ec);
-    mark(w.hash, state_after_failure(code, job_attempts(db_, w.hash)), code, tail);
+    record_failed_attempt(db_, w.hash, w.run_dir, {code, !exited, w.resumed, tail});
     ++finished_here_;
   }
 

@@ -3,6 +3,7 @@
 #include "campaign_db.hpp"
 #include "executor.hpp"
 #include "gransweep/exit_codes.hpp"
+#include "run_dir.hpp"
 
 namespace gransweep::runner {
 
@@ -92,6 +93,15 @@ long long job_attempts(CampaignDb& db, const std::string& hash) {
 std::string state_after_failure(long long code, long long attempts) {
   const bool deterministic = exit_code::deterministic_failure(code);
   return !deterministic && attempts < kMaxAttempts ? "pending" : "failed";
+}
+
+void record_failed_attempt(CampaignDb& db, const std::string& hash,
+                           const std::filesystem::path& run_dir, const FailedAttempt& attempt) {
+  remove_partial_files(run_dir);
+  std::error_code ec;
+  if (attempt.resumed && !attempt.killed) std::filesystem::remove(run_dir / "checkpoint.h5", ec);
+  mark_job(db, hash, state_after_failure(attempt.exit_code.value_or(-1), job_attempts(db, hash)),
+           attempt.exit_code, attempt.error);
 }
 
 }  // namespace gransweep::runner

@@ -42,4 +42,21 @@ long long job_attempts(CampaignDb& db, const std::string& hash);
 // (pending) while attempts < kMaxAttempts.
 std::string state_after_failure(long long code, long long attempts);
 
+// An attempt that ended without an ingestible result, as an executor saw it.
+struct FailedAttempt {
+  std::optional<long long> exit_code;  // as stored in jobs.exit_code; none: the task vanished
+  bool killed = false;   // by a signal (or it vanished): dem-run did not end it itself
+  bool resumed = false;  // it started from the run directory's checkpoint
+  std::string error;     // what the job's error says (the log's tail)
+};
+
+// The one outcome policy of every executor (local and Slurm): the partial files go (a
+// killed worker cannot remove its own); the checkpoint goes only when dem-run itself
+// failed while resuming from it (the checkpoint may be at fault; a signal or a lost node
+// says nothing against it), so the retry of a run that saved one resumes from it and
+// nothing is lost; the job is pending again unless the failure is deterministic or its
+// attempts are used up (state_after_failure).
+void record_failed_attempt(CampaignDb& db, const std::string& hash,
+                           const std::filesystem::path& run_dir, const FailedAttempt& attempt);
+
 }  // namespace gransweep::runner

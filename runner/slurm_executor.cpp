@@ -55,7 +55,7 @@ case "$kind" in
   *) echo "gransweep: unknown task kind $kind" >&2; false ;;
 esac
 code=$?
-echo "$code" > "$dir/slurm-exit.tmp" && mv -f "$dir/slurm-exit.tmp" "$dir/slurm-exit"
+echo "$code $kind" > "$dir/slurm-exit.tmp" && mv -f "$dir/slurm-exit.tmp" "$dir/slurm-exit"
 exit "$code"
 )";
 
@@ -232,7 +232,9 @@ class SlurmRunner {
       std::ifstream exit_file(j.run_dir / kExitFile);
       long long code = 0;
       if (exit_file >> code) {
-        finish(j, code);
+        std::string kind;  // what the task ran: run, prepare or resume (none: an older script)
+        exit_file >> kind;
+        finish(j, code, kind == "resume");
         continue;
       }
       const auto it = state_of.find(j.slurm_job);
@@ -249,13 +251,11 @@ class SlurmRunner {
       std::string error = "Slurm task " + j.slurm_job + " " + how + " without a result";
       const std::string tail = log_tail(j.run_dir / "worker.log");
       if (!tail.empty()) error += "\n" + tail;
-      remove_partial_files(j.run_dir);
-      mark_job(db_, j.hash, state_after_failure(-1, job_attempts(db_, j.hash)), std::nullopt,
-               error);
+      record_failed_attempt(db_, j.hash, j.run_dir, {std::nullopt, /*killed=*/true, false, error});
     }
   }
 
-  void finish(const Running& j, long long code) {
+  void finish(const Running& j, long long code, bool resumed) {
     std::error_code ec;
     if (code == 0) {
       try {
@@ -264,11 +264,9 @@ class SlurmRunner {
         mark_job(db_, j.hash, "failed", 0, e.what());
       }
     } else {
-      remove_partial_files(j.run_dir);
-      // As the local executor: a failed resume may be the checkpoint's fault.
-      if (code != 2 && code != 3) fs::remove(j.run_dir / "checkpoint.h5", ec);
-      mark_job(db_, j.hash, state_after_failure(code, job_attempts(db_, j.hash)), code,
-               log_tail(j.run_dir / "worker.log"));
+      // The task script reports a signal the shell's way, 128 + N.
+      record_failed_attempt(db_, j.hash, j.run_dir,
+                            {code, code > 128, resumed, log_tail(j.run_dir / "worker.log")});
     }
     fs::remove(j.run_dir / kExitFile, ec);
   }
