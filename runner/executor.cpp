@@ -31,6 +31,7 @@
 #include "disk_reserve.hpp"
 #include "gransweep/exit_codes.hpp"
 #include "gransweep/message_text.hpp"
+#include "gransweep/run_dir_names.hpp"
 #include "gransweep/summary.hpp"
 #include "ingest.hpp"
 #include "job_queue.hpp"
@@ -367,12 +368,12 @@ class Runner {
     if (resume) {
       args.insert(args.end(), {"--resume", dir.string()});
     } else {
-      args.insert(args.end(), {(dir / "scene.json").string(), "--out", dir.string()});
+      args.insert(args.end(), {(dir / gransweep::run_dir::kScene).string(), "--out", dir.string()});
       if (c.specimen_job) args.push_back("--prepare-only");
     }
     args.insert(args.end(), {"--quiet", "--threads", std::to_string(threads_)});
 
-    const fs::path log = dir / "worker.log";
+    const fs::path log = dir / gransweep::run_dir::kWorkerLog;
     // Anything but a regular file there (a FIFO would block the open) is replaced.
     std::error_code ec;
     if (const auto st = fs::symlink_status(log, ec); fs::exists(st) && !fs::is_regular_file(st)) {
@@ -494,7 +495,7 @@ class Runner {
       }
       return;
     }
-    std::string tail = log_tail(w.run_dir / "worker.log");
+    std::string tail = log_tail(w.run_dir / gransweep::run_dir::kWorkerLog);
     if (!exited) tail = killed_by(WTERMSIG(status)) + (tail.empty() ? "" : "\n" + tail);
     if (w.stopping) {
       mark(w.hash, "pending", code, tail, /*undo_claim=*/true);

@@ -10,6 +10,7 @@
 #include "gransweep/json_input.hpp"
 #include "gransweep/json_schema.hpp"
 #include "gransweep/message_text.hpp"
+#include "gransweep/run_dir_names.hpp"
 #include "gransweep/run_outputs.hpp"
 #include "result_columns.hpp"
 #include "results_view.hpp"
@@ -28,7 +29,7 @@ std::string string_at(const nlohmann::json& j, const char* a, const char* b) {
 }  // namespace
 
 RunSummary read_summary(const std::filesystem::path& run_dir) {
-  const std::filesystem::path path = run_dir / "summary.json";
+  const std::filesystem::path path = run_dir / gransweep::run_dir::kSummary;
   const std::string prefix = "summary.json missing or unreadable: ";
   RunSummary out;
   try {

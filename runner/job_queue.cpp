@@ -3,6 +3,7 @@
 #include "campaign_db.hpp"
 #include "executor.hpp"
 #include "gransweep/exit_codes.hpp"
+#include "gransweep/run_dir_names.hpp"
 #include "run_dir.hpp"
 
 namespace gransweep::runner {
@@ -99,7 +100,8 @@ void record_failed_attempt(CampaignDb& db, const std::string& hash,
                            const std::filesystem::path& run_dir, const FailedAttempt& attempt) {
   remove_partial_files(run_dir);
   std::error_code ec;
-  if (attempt.resumed && !attempt.killed) std::filesystem::remove(run_dir / "checkpoint.h5", ec);
+  if (attempt.resumed && !attempt.killed)
+    std::filesystem::remove(run_dir / gransweep::run_dir::kCheckpoint, ec);
   mark_job(db, hash, state_after_failure(attempt.exit_code.value_or(-1), job_attempts(db, hash)),
            attempt.exit_code, attempt.error);
 }

@@ -9,6 +9,7 @@
 
 #include "campaign_db.hpp"
 #include "gransweep/json_input.hpp"
+#include "gransweep/run_dir_names.hpp"
 #include "gransweep/summary.hpp"
 #include "run_dir_file.hpp"
 
@@ -92,7 +93,8 @@ namespace {
 // the file of a shear run, so the text may differ while the scene is the same).
 bool holds_scene(const fs::path& dir, const nlohmann::json& expected) {
   try {
-    return parse_json_input(read_run_dir_file(dir / "scene.json", kMaxJsonFileBytes)) == expected;
+    return parse_json_input(
+               read_run_dir_file(dir / gransweep::run_dir::kScene, kMaxJsonFileBytes)) == expected;
   } catch (const std::exception&) {  // missing, not a regular file, not JSON: not this job's
     return false;
   }
@@ -120,9 +122,10 @@ RunDirPlan plan_run_dir(const fs::path& runs_root, const ClaimedJob& job) {
     return plan;
   }
   remove_partial_files(plan.dir);
-  const std::string specimen_file = job.depends_on.empty()
-                                        ? std::string()
-                                        : (runs_root / job.depends_on / "specimen.h5").string();
+  const std::string specimen_file =
+      job.depends_on.empty()
+          ? std::string()
+          : (runs_root / job.depends_on / gransweep::run_dir::kSpecimen).string();
   nlohmann::json scene;
   try {
     scene = run_scene(job.scene_json, job.specimen_job, specimen_file);
@@ -131,7 +134,7 @@ RunDirPlan plan_run_dir(const fs::path& runs_root, const ClaimedJob& job) {
     return plan;
   }
   if (holds_scene(plan.dir, scene)) {
-    if (fs::exists(plan.dir / "summary.json")) {
+    if (fs::exists(plan.dir / gransweep::run_dir::kSummary)) {
       try {
         plan.summary = read_summary(plan.dir);
         const auto prov = plan.summary.json.find("provenance");
@@ -142,15 +145,16 @@ RunDirPlan plan_run_dir(const fs::path& runs_root, const ClaimedJob& job) {
         }
       } catch (const SummaryError&) {
       }
-    } else if (fs::exists(plan.dir / "checkpoint.h5")) {
+    } else if (fs::exists(plan.dir / gransweep::run_dir::kCheckpoint)) {
       plan.kind = RunDirPlan::kResume;
       return plan;
     }
   }
   plan.summary = {};
-  for (const char* stale : {"summary.json", "checkpoint.h5"}) fs::remove(plan.dir / stale, ec);
+  for (const char* stale : {gransweep::run_dir::kSummary, gransweep::run_dir::kCheckpoint})
+    fs::remove(plan.dir / stale, ec);
   try {
-    write_file_atomically((plan.dir / "scene.json").string(), scene.dump(2) + "\n");
+    write_file_atomically((plan.dir / gransweep::run_dir::kScene).string(), scene.dump(2) + "\n");
   } catch (const std::exception& e) {
     plan.error = std::string("cannot write scene.json: ") + e.what();
     return plan;

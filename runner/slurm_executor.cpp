@@ -17,6 +17,7 @@
 #include "campaign_db.hpp"
 #include "command.hpp"
 #include "gransweep/exit_codes.hpp"
+#include "gransweep/run_dir_names.hpp"
 #include "gransweep/summary.hpp"
 #include "ingest.hpp"
 #include "job_queue.hpp"
@@ -249,7 +250,7 @@ class SlurmRunner {
       const std::string how =
           it == state_of.end() ? "is no longer known to Slurm" : "ended (" + it->second + ")";
       std::string error = "Slurm task " + j.slurm_job + " " + how + " without a result";
-      const std::string tail = log_tail(j.run_dir / "worker.log");
+      const std::string tail = log_tail(j.run_dir / gransweep::run_dir::kWorkerLog);
       if (!tail.empty()) error += "\n" + tail;
       record_failed_attempt(db_, j.hash, j.run_dir, {std::nullopt, /*killed=*/true, false, error});
     }
@@ -265,8 +266,9 @@ class SlurmRunner {
       }
     } else {
       // The task script reports a signal the shell's way, 128 + N.
-      record_failed_attempt(db_, j.hash, j.run_dir,
-                            {code, code > 128, resumed, log_tail(j.run_dir / "worker.log")});
+      record_failed_attempt(
+          db_, j.hash, j.run_dir,
+          {code, code > 128, resumed, log_tail(j.run_dir / gransweep::run_dir::kWorkerLog)});
     }
     fs::remove(j.run_dir / kExitFile, ec);
   }

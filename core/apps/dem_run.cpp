@@ -22,6 +22,7 @@
 #include "gransweep/free_run.hpp"
 #include "gransweep/input_file.hpp"
 #include "gransweep/json_input.hpp"
+#include "gransweep/run_dir_names.hpp"
 #include "gransweep/run_limits.hpp"
 #include "gransweep/scene.hpp"
 #include "gransweep/shear_run.hpp"
@@ -123,12 +124,13 @@ int main(int argc, char** argv) {
   const bool resume = !resume_dir.empty();
   if (resume) {
     out_dir = resume_dir;
-    scene_path = resume_dir + "/scene.json";
+    scene_path = gransweep::run_dir::in(resume_dir, gransweep::run_dir::kScene);
   }
 
   try {
     const gransweep::Scene scene = gransweep::load_scene_file(scene_path);
-    if (resume && std::filesystem::exists(out_dir + "/summary.json")) {
+    if (resume &&
+        std::filesystem::exists(gransweep::run_dir::in(out_dir, gransweep::run_dir::kSummary))) {
       if (!quiet) std::cerr << "dem-run: " << out_dir << " is already complete\n";
       return exit_code::kDone;
     }
@@ -140,14 +142,16 @@ int main(int argc, char** argv) {
     std::cerr << "dem-run: " << gransweep::describe_time_step(ts) << "\n";
     if (scene.kind == "free") {
       nlohmann::json summary = gransweep::run_free_scene(scene, make_progress(quiet, scene.kind));
-      gransweep::write_summary(out_dir + "/summary.json", summary);
+      gransweep::write_summary(gransweep::run_dir::in(out_dir, gransweep::run_dir::kSummary),
+                               summary);
       return exit_code::kDone;
     }
     if (!resume) {  // the scene as run, for --resume, with its specimen path resolved
       nlohmann::json copy = gransweep::parse_json_input(
           gransweep::read_regular_file(scene_path, {gransweep::kMaxSceneFileBytes}));
       if (!scene.specimen.file.empty()) copy["specimen"]["file"] = scene.specimen.file;
-      gransweep::write_file_atomically(out_dir + "/scene.json", copy.dump(2) + "\n");
+      gransweep::write_file_atomically(gransweep::run_dir::in(out_dir, gransweep::run_dir::kScene),
+                                       copy.dump(2) + "\n");
     }
     if (prepare_only) {
       gransweep::prepare_specimen_only(scene, out_dir, make_phase_progress(quiet));

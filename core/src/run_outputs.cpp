@@ -4,6 +4,7 @@
 #include <fstream>
 #include <vector>
 
+#include "gransweep/run_dir_names.hpp"
 #include "gransweep/sha256.hpp"
 
 namespace gransweep {
@@ -26,7 +27,7 @@ std::string file_sha256(const fs::path& path) {
 
 bool is_output(const fs::path& p) {
   const std::string name = p.filename().string();
-  return (p.extension() == ".h5" || p.extension() == ".xmf") && name != "checkpoint.h5";
+  return (p.extension() == ".h5" || p.extension() == ".xmf") && name != run_dir::kCheckpoint;
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "gransweep/h5_io.hpp"
 #include "gransweep/input_file.hpp"
 #include "gransweep/layer_structure.hpp"
+#include "gransweep/run_dir_names.hpp"
 #include "gransweep/run_limits.hpp"
 #include "gransweep/run_outputs.hpp"
 #include "gransweep/shear_series.hpp"
@@ -180,7 +181,8 @@ class ShearDriver {
     std::vector<std::pair<double, std::string>> entries;
     for (std::size_t k = 0; k < static_cast<std::size_t>(d_.snapshot); ++k)
       entries.emplace_back(scene_.output.snapshots_at_strain[k], dir_ + "/" + snapshot_name(k));
-    if (!entries.empty()) gransweep::write_snapshot_collection(dir_ + "/snapshots.xmf", entries);
+    if (!entries.empty())
+      gransweep::write_snapshot_collection(run_dir::in(dir_, run_dir::kSnapshots), entries);
   }
 
   double height() const { return d_.h0 + d_.y_disp; }
@@ -246,11 +248,7 @@ class ShearDriver {
     d_.start_energy = held_energy(L);
   }
 
-  std::string snapshot_name(std::size_t k) const {
-    std::string digits = std::to_string(k);
-    if (digits.size() < 3) digits.insert(0, 3 - digits.size(), '0');
-    return "snapshot_" + digits + ".h5";
-  }
+  std::string snapshot_name(std::size_t k) const { return run_dir::snapshot(k); }
 
   void write_snapshot() {
     const auto k = static_cast<std::size_t>(d_.snapshot);
@@ -294,7 +292,7 @@ class ShearDriver {
 void write_checkpoint_file(const std::string& dir, const System& sys, const ShearDriver& drv) {
   std::map<std::string, std::vector<double>> arrays = drv.series().to_arrays();
   arrays["driver"] = drv.driver().to_array();
-  write_checkpoint(dir + "/checkpoint.h5", sys.export_state(),
+  write_checkpoint(run_dir::in(dir, run_dir::kCheckpoint), sys.export_state(),
                    {{"format", "gransweep-shear-checkpoint"}, {"step", drv.driver().step}}, arrays);
 }
 
@@ -312,7 +310,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
   const double dt = ts.dt;
   const double r_min = probe.r[0];
   const SystemConfig config{dt, scene.numerics.skin * r_min, scene.numerics.max_overlap};
-  const std::string checkpoint_path = dir + "/checkpoint.h5";
+  const std::string checkpoint_path = run_dir::in(dir, run_dir::kCheckpoint);
 
   std::optional<System> sys;
   Driver driver;
@@ -323,14 +321,14 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
     driver = Driver::from_array(cp.arrays.at("driver"));
     series = ShearSeries::from_arrays(cp.arrays);
     sys.emplace(std::move(cp.state), scene.contact, config);
-    specimen_info = read_specimen(dir + "/specimen.h5").meta;
+    specimen_info = read_specimen(run_dir::in(dir, run_dir::kSpecimen)).meta;
   } else {
     SystemState state;
     if (!scene.specimen.file.empty()) {
       Specimen sp = read_specimen_input(scene.specimen.file);
       state = std::move(sp.state);
       specimen_info = sp.meta;
-      write_specimen(dir + "/specimen.h5", state, specimen_info);
+      write_specimen(run_dir::in(dir, run_dir::kSpecimen), state, specimen_info);
     } else {
       auto prep_progress = [&](const std::string& phase, double f) {
         if (progress) progress(phase, f, 0.0);
@@ -339,7 +337,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
           prepare_specimen(scene, preparation_dt(scene, probe), prep_progress);
       state = std::move(prepared.state);
       specimen_info = prepared.info;
-      write_specimen(dir + "/specimen.h5", state, specimen_info);
+      write_specimen(run_dir::in(dir, run_dir::kSpecimen), state, specimen_info);
     }
     // Shear phase: the scene's own contact law, no preparation effects.
     sys.emplace(std::move(state), scene.contact, config);
@@ -382,7 +380,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
   drv.write_snapshot_collection();
 
   const ShearSeries& out = drv.series();
-  write_series(dir + "/series.h5", out.columns(),
+  write_series(run_dir::in(dir, run_dir::kSeries), out.columns(),
                {{"scene_kind", "simple_shear"},
                 {"normal_stress_target_pa", scene.loading.normal_stress_kpa * 1e3},
                 {"h0_m", drv.driver().h0},
@@ -415,7 +413,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
   summary["provenance"] = provenance_json();
   if (scene.output.final_state) summary["final_particles"] = particle_state_json(sys->particles());
   summary["outputs"] = output_manifest(dir);
-  write_summary(dir + "/summary.json", summary);
+  write_summary(run_dir::in(dir, run_dir::kSummary), summary);
   fs::remove(checkpoint_path);
   return summary;
 }
@@ -430,7 +428,7 @@ nlohmann::json prepare_specimen_only(const Scene& scene, const std::string& dir,
   PreparedSpecimen prepared = prepare_specimen(scene, dt, [&](const std::string& phase, double f) {
     if (progress) progress(phase, f, 0.0);
   });
-  write_specimen(dir + "/specimen.h5", prepared.state, prepared.info);
+  write_specimen(run_dir::in(dir, run_dir::kSpecimen), prepared.state, prepared.info);
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   nlohmann::json summary = {{"kind", "specimen"},
                             {"particles", prepared.state.particles.size()},
@@ -440,7 +438,7 @@ nlohmann::json prepare_specimen_only(const Scene& scene, const std::string& dir,
                             {"threads", omp_get_max_threads()},
                             {"provenance", provenance_json()},
                             {"outputs", output_manifest(dir)}};
-  write_summary(dir + "/summary.json", summary);
+  write_summary(run_dir::in(dir, run_dir::kSummary), summary);
   return summary;
 }
 
