@@ -38,6 +38,7 @@
 #include "precision.hpp"
 #include "run_dir.hpp"
 #include "runner_lock.hpp"
+#include "worker_command.hpp"
 
 #ifndef GRANSWEEP_DEM_RUN_PATH
 #define GRANSWEEP_DEM_RUN_PATH ""
@@ -92,12 +93,7 @@ std::vector<std::string> process_args(long pid) {
 // A dem-run process whose --out or --resume is run_dir (so a recycled pid is never
 // killed by mistake).
 bool is_worker_of(long pid, const std::string& run_dir) {
-  const auto args = process_args(pid);
-  if (run_dir.empty() || args.empty() || fs::path(args[0]).filename() != "dem-run") return false;
-  for (std::size_t i = 1; i + 1 < args.size(); ++i) {
-    if ((args[i] == "--out" || args[i] == "--resume") && args[i + 1] == run_dir) return true;
-  }
-  return false;
+  return !run_dir.empty() && worker_run_dir(process_args(pid)) == run_dir;
 }
 
 // Sleeps up to `timeout`, or until a worker exits (SIGCHLD, blocked by run_local so it
@@ -364,14 +360,12 @@ class Runner {
     }
     const fs::path& dir = plan.dir;
     const bool resume = plan.kind == RunDirPlan::kResume;
+    const WorkerTask task = resume           ? WorkerTask::kResume
+                            : c.specimen_job ? WorkerTask::kPrepare
+                                             : WorkerTask::kRun;
     std::vector<std::string> args = {dem_run_};
-    if (resume) {
-      args.insert(args.end(), {"--resume", dir.string()});
-    } else {
-      args.insert(args.end(), {(dir / gransweep::run_dir::kScene).string(), "--out", dir.string()});
-      if (c.specimen_job) args.push_back("--prepare-only");
-    }
-    args.insert(args.end(), {"--quiet", "--threads", std::to_string(threads_)});
+    for (std::string& a : worker_arguments(task, dir, std::to_string(threads_)))
+      args.push_back(std::move(a));
 
     const fs::path log = dir / gransweep::run_dir::kWorkerLog;
     // Anything but a regular file there (a FIFO would block the open) is replaced.

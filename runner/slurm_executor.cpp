@@ -24,6 +24,7 @@
 #include "precision.hpp"
 #include "run_dir.hpp"
 #include "runner_lock.hpp"
+#include "worker_command.hpp"
 
 namespace gransweep::runner {
 namespace {
@@ -34,6 +35,7 @@ using Clock = std::chrono::steady_clock;
 constexpr const char* kHost = "slurm";
 constexpr const char* kExitFile = "slurm-exit";
 constexpr const char* kSubmitting = "submitting:";
+constexpr char kUnitSeparator = '\x1f';  // between a task line's fields
 
 // The array script: task i runs line i+1 of the task file ("run|prepare|resume DIR"),
 // appends its output to DIR/worker.log, and leaves dem-run's exit status in
@@ -45,16 +47,14 @@ const char* const kArrayScript = R"(#!/bin/bash
 set -u
 tasks="$1"; dem_run="$2"
 line=$(sed -n "$((SLURM_ARRAY_TASK_ID + 1))p" "$tasks")
-read -r kind dir <<< "$line"
+# KIND US DIR US dem-run's arguments (worker_command.hpp), US = the unit separator 0x1f.
+IFS=$'\x1f' read -r -a field <<< "$line"
+kind="${field[0]:-}"; dir="${field[1]:-}"; args=("${field[@]:2}")
 [ -n "$dir" ] || { echo "gransweep: no task $SLURM_ARRAY_TASK_ID in $tasks" >&2; exit 1; }
+args=("${args[@]/#@SLURM_CPUS_PER_TASK@/${SLURM_CPUS_PER_TASK:-1}}")
 exec >>"$dir/worker.log" 2>&1
 echo "=== dem-sweep: attempt (Slurm task ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID} on $(hostname)): $kind $dir ==="
-case "$kind" in
-  run) "$dem_run" "$dir/scene.json" --out "$dir" --quiet --threads "${SLURM_CPUS_PER_TASK:-1}" ;;
-  prepare) "$dem_run" "$dir/scene.json" --out "$dir" --prepare-only --quiet --threads "${SLURM_CPUS_PER_TASK:-1}" ;;
-  resume) "$dem_run" --resume "$dir" --quiet --threads "${SLURM_CPUS_PER_TASK:-1}" ;;
-  *) echo "gransweep: unknown task kind $kind" >&2; false ;;
-esac
+"$dem_run" "${args[@]}"
 code=$?
 echo "$code $kind" > "$dir/slurm-exit.tmp" && mv -f "$dir/slurm-exit.tmp" "$dir/slurm-exit"
 exit "$code"
@@ -273,7 +273,7 @@ class SlurmRunner {
     fs::remove(j.run_dir / kExitFile, ec);
   }
 
-  // Prepares a claimed job's run directory; returns its task line ("run DIR"), or empty
+  // Prepares a claimed job's run directory; returns its task line (worker_command.hpp), or empty
   // when the job needed no task (ingested from an earlier result, or failed).
   std::string prepare(const ClaimedJob& c) {
     const RunDirPlan plan = plan_run_dir(runs_root_, c);
@@ -287,8 +287,13 @@ class SlurmRunner {
     }
     std::error_code ec;
     fs::remove(plan.dir / kExitFile, ec);  // of an earlier attempt
-    if (plan.kind == RunDirPlan::kResume) return "resume " + plan.dir.string();
-    return (c.specimen_job ? "prepare " : "run ") + plan.dir.string();
+    const WorkerTask task = plan.kind == RunDirPlan::kResume ? WorkerTask::kResume
+                            : c.specimen_job                 ? WorkerTask::kPrepare
+                                                             : WorkerTask::kRun;
+    std::string line = std::string(task_word(task)) + kUnitSeparator + plan.dir.string();
+    for (const std::string& a : worker_arguments(task, plan.dir, kSlurmThreads))
+      line += kUnitSeparator + a;
+    return line;
   }
 
   // Claims and submits what is claimable, one array per at most max_array_ jobs. False
