@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
 
   try {
     const Scene scene = load_scene_file(scene_file);
-    if (scene.kind != "simple_shear")
+    if (scene.kind != gransweep::SceneKind::kSimpleShear)
       throw std::runtime_error("dem-bench needs a simple_shear scene");
     const CachedSpecimen specimen = cached_specimen(scene, scene_file, cache_dir);
     std::printf("specimen: %s (%zu particles), %s, loaded in %.2f s\n", specimen.path.c_str(),

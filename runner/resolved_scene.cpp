@@ -6,7 +6,7 @@
 namespace gransweep::runner {
 
 nlohmann::json preparation_scene_json(const Scene& scene) {
-  if (scene.kind != "simple_shear" || !scene.specimen.file.empty()) return nullptr;
+  if (scene.kind != SceneKind::kSimpleShear || !scene.specimen.file.empty()) return nullptr;
   Scene prep = scene;
   prep.contact.mu_p = scene.specimen.preparation.mu_p;
   prep.contact.mu_r = scene.specimen.preparation.mu_r;

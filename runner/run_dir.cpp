@@ -10,6 +10,7 @@
 #include "campaign_db.hpp"
 #include "gransweep/json_input.hpp"
 #include "gransweep/run_dir_names.hpp"
+#include "gransweep/scene.hpp"
 #include "gransweep/summary.hpp"
 #include "run_dir_file.hpp"
 
@@ -76,7 +77,7 @@ nlohmann::json run_scene(const std::string& scene_json, bool specimen_job,
                          const std::string& specimen_file) {
   nlohmann::json scene = parse_json_input(scene_json);  // the database may be hostile too
   if (!specimen_file.empty()) scene["specimen"]["file"] = specimen_file;
-  if (!specimen_job && scene.value("kind", "") == "simple_shear") {
+  if (!specimen_job && scene.value("kind", "") == to_string(SceneKind::kSimpleShear)) {
     nlohmann::json& out = scene["output"];
     if (!out.is_object()) out = nlohmann::json::object();
     if (!out.contains("checkpoint_every_minutes") || out["checkpoint_every_minutes"] == 10 ||

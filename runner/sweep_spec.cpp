@@ -316,7 +316,7 @@ void attribute(const std::vector<std::string>& lines, bool schema, const char* s
 
 // Why a scene cannot be repeated with other seeds, or nullptr when it can.
 const char* unrepeatable(const Json& scene) {
-  if (scene.value("kind", "") != "simple_shear") {
+  if (scene.value("kind", "") != to_string(SceneKind::kSimpleShear)) {
     return "only simple_shear scenes have a specimen seed to vary; repeats of this scene "
            "would all be the same job";
   }

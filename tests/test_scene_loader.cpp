@@ -68,7 +68,7 @@ TEST(SceneLoader, CompleteSceneLoadsEveryValue) {
     "time": {"duration": 0.5, "dt": 1e-6},
     "output": {"final_state": true}
   })");
-  EXPECT_EQ(s.kind, "free");
+  EXPECT_EQ(s.kind, SceneKind::kFree);
   EXPECT_EQ(s.box.size, Vec3(1.0, 2.0, 0.5));
   EXPECT_EQ(s.box.periodic, (std::array<bool, 3>{true, false, true}));
   EXPECT_DOUBLE_EQ(s.density, 2500);
@@ -275,7 +275,7 @@ std::string write_temp(const std::string& relative, const std::string& text) {
 
 TEST(SceneLoaderShear, MinimalSceneGetsPaperDefaults) {
   const Scene s = load_scene_text(minimal_shear().dump());
-  EXPECT_EQ(s.kind, "simple_shear");
+  EXPECT_EQ(s.kind, SceneKind::kSimpleShear);
   EXPECT_EQ(s.source_dir, "");
   const SpecimenSpec& sp = s.specimen;
   EXPECT_EQ(sp.box_mm, Vec3(10, 10, 3.5));
@@ -304,7 +304,7 @@ TEST(SceneLoaderShear, MinimalSceneGetsPaperDefaults) {
   EXPECT_EQ(p.max_steps, dp.max_steps);
   const Loading& l = s.loading;
   EXPECT_DOUBLE_EQ(l.normal_stress_kpa, 700);
-  EXPECT_EQ(l.mode, "monotonic");
+  EXPECT_EQ(l.mode, LoadingMode::kMonotonic);
   EXPECT_DOUBLE_EQ(l.shear_velocity, 0.1);
   EXPECT_DOUBLE_EQ(l.max_strain, 0.25);
   EXPECT_DOUBLE_EQ(l.strain_amplitude, 0.2);
@@ -376,7 +376,7 @@ TEST(SceneLoaderShear, CompleteSceneLoadsEveryValue) {
   EXPECT_DOUBLE_EQ(s.contact.ktw, 0.02);
   const Loading& l = s.loading;
   EXPECT_DOUBLE_EQ(l.normal_stress_kpa, 350);
-  EXPECT_EQ(l.mode, "cyclic");
+  EXPECT_EQ(l.mode, LoadingMode::kCyclic);
   EXPECT_DOUBLE_EQ(l.shear_velocity, 0.05);
   EXPECT_DOUBLE_EQ(l.max_strain, 0.5);
   EXPECT_DOUBLE_EQ(l.strain_amplitude, 0.1);

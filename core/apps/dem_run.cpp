@@ -137,11 +137,13 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out_dir);
     // The stiff spring that sets dt goes into the log even when the run fails later.
     const gransweep::TimeStep ts =
-        scene.kind == "free" ? gransweep::resolve_time_step(scene, gransweep::make_particles(scene))
-                             : gransweep::shear_time_step(scene);
+        scene.kind == gransweep::SceneKind::kFree
+            ? gransweep::resolve_time_step(scene, gransweep::make_particles(scene))
+            : gransweep::shear_time_step(scene);
     std::cerr << "dem-run: " << gransweep::describe_time_step(ts) << "\n";
-    if (scene.kind == "free") {
-      nlohmann::json summary = gransweep::run_free_scene(scene, make_progress(quiet, scene.kind));
+    if (scene.kind == gransweep::SceneKind::kFree) {
+      nlohmann::json summary = gransweep::run_free_scene(
+          scene, make_progress(quiet, std::string(gransweep::to_string(scene.kind))));
       gransweep::write_summary(gransweep::run_dir::in(out_dir, gransweep::run_dir::kSummary),
                                summary);
       return exit_code::kDone;

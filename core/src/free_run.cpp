@@ -58,7 +58,7 @@ nlohmann::json run_free_scene(const Scene& scene, const ProgressFn& progress) {
   const double wall = seconds_since_start();
 
   nlohmann::json summary;
-  summary["kind"] = "free";
+  summary["kind"] = std::string(to_string(SceneKind::kFree));
   summary["particles"] = system.particles().size();
   summary["steps"] = steps;
   summary["time"] = system.time();

@@ -38,7 +38,7 @@ std::string stiffness_pointer(const std::string& mode, const ContactParams& c) {
 
 // Where the probe's smallest particle comes from, for messages.
 std::string radius_pointer(const Scene& scene) {
-  if (scene.kind == "simple_shear") {
+  if (scene.kind == SceneKind::kSimpleShear) {
     const auto& f = scene.specimen.fractions;
     const auto it = std::min_element(
         f.begin(), f.end(), [](const auto& a, const auto& b) { return a.radius_um < b.radius_um; });
@@ -151,7 +151,7 @@ std::pair<double, double> generated_height_bounds(const Scene& scene) {
 }  // namespace
 
 Particles time_step_probe(const Scene& scene) {
-  if (scene.kind != "simple_shear") return make_particles(scene);
+  if (scene.kind != SceneKind::kSimpleShear) return make_particles(scene);
   double r = std::numeric_limits<double>::infinity();
   for (const auto& f : scene.specimen.fractions) r = std::min(r, f.radius_um * 1e-6);
   Particles p;
@@ -215,7 +215,8 @@ double shear_travel(const Scene& scene, double h0) {
   const Loading& L = scene.loading;
   // The run's own association of the products (the amplitude in m first), so the step
   // count is bitwise the one the shear driver has always used.
-  return L.mode == "cyclic" ? 4.0 * (L.strain_amplitude * h0) * L.cycles : L.max_strain * h0;
+  return L.mode == LoadingMode::kCyclic ? 4.0 * (L.strain_amplitude * h0) * L.cycles
+                                        : L.max_strain * h0;
 }
 
 double shear_steps(const Scene& scene, double h0, double dt) {
@@ -240,10 +241,11 @@ std::vector<std::string> check_shear_steps(const Scene& scene, double h0_low, do
   // Two steps at least in the steady window (one cycle, cyclic), or the window statistics
   // would have no samples to average.
   const double window =
-      (L.mode == "cyclic" ? 4.0 * L.strain_amplitude : L.max_strain - L.steady_from) * h0_high;
+      (L.mode == LoadingMode::kCyclic ? 4.0 * L.strain_amplitude : L.max_strain - L.steady_from) *
+      h0_high;
   const double in_window = window / (L.shear_velocity * dt);
   if (in_window < kMinWindowSteps) {
-    const char* what = L.mode == "cyclic" ? "one cycle" : "the steady window";
+    const char* what = L.mode == LoadingMode::kCyclic ? "one cycle" : "the steady window";
     errors.push_back("/loading/shear_velocity: " + num(L.shear_velocity) + " m/s travels " + what +
                      " (" + num(window) + " m of a layer " + (h0_low < h0_high ? "at most " : "") +
                      num(h0_high) + " m high) in " + num(in_window) + " steps of dt " + num(dt) +
@@ -262,7 +264,7 @@ std::vector<std::string> check_run_plan(const Scene& scene) {
     return e.errors();
   }
   std::vector<std::string> errors;
-  if (scene.kind == "simple_shear") {
+  if (scene.kind == SceneKind::kSimpleShear) {
     // A specimen from a file has its own height, which the run checks when it has read it.
     if (scene.specimen.file.empty()) {
       const auto [low, high] = generated_height_bounds(scene);

@@ -27,6 +27,12 @@ void from(const Json& j, T& out) {
 void from(const Json& j, Vec3& out) {
   out = {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
+void from(const Json& j, SceneKind& out) {
+  out = scene_kind_named(j.get<std::string>());
+}
+void from(const Json& j, LoadingMode& out) {
+  out = loading_mode_named(j.get<std::string>());
+}
 void from(const Json& j, std::optional<double>& out) {
   out = j.get<double>();
 }
@@ -39,6 +45,12 @@ Json to(const T& value) {
 }
 Json to(const Vec3& v) {
   return Json::array({v[0], v[1], v[2]});
+}
+Json to(SceneKind k) {
+  return Json(std::string(to_string(k)));
+}
+Json to(LoadingMode m) {
+  return Json(std::string(to_string(m)));
 }
 Json to(const std::optional<double>& v) {
   return v ? Json(*v) : Json();
@@ -355,7 +367,7 @@ std::vector<SceneField> build_table() {
 
 }  // namespace
 
-std::string pointer_for(const std::string& kind, const std::string& key) {
+std::string pointer_for(SceneKind kind, const std::string& key) {
   const SceneKinds bit = kind_bit(kind);
   const std::string tail = "/" + key;
   for (const SceneField& f : scene_fields()) {
@@ -366,8 +378,8 @@ std::string pointer_for(const std::string& kind, const std::string& key) {
   return tail;  // not a field of the table: the key alone
 }
 
-SceneKinds kind_bit(const std::string& kind) {
-  return kind == "simple_shear" ? kShearScene : kFreeScene;
+SceneKinds kind_bit(SceneKind kind) {
+  return kind == SceneKind::kSimpleShear ? kShearScene : kFreeScene;
 }
 
 const std::vector<SceneField>& scene_fields() {

@@ -105,7 +105,7 @@ Json parse(const std::string& text) {
 // does not use.
 Scene build(const Json& doc, const std::string& source_dir) {
   Scene s;
-  s.kind = doc.at("kind").get<std::string>();
+  s.kind = scene_kind_named(doc.at("kind").get<std::string>());
   s.source_dir = source_dir;
   read_scene_fields(doc, s);
   return s;
@@ -195,7 +195,7 @@ std::vector<std::string> check_shear(const Scene& s) {
   std::vector<std::string> errors;
   const SpecimenSpec& sp = s.specimen;
   const Loading& l = s.loading;
-  const bool monotonic = l.mode == "monotonic";
+  const bool monotonic = l.mode == LoadingMode::kMonotonic;
 
   if (monotonic && !(l.steady_from < l.max_strain)) {
     errors.push_back(
@@ -300,7 +300,7 @@ Scene load_scene_text(const std::string& json_text, const std::string& source_di
     fail(std::move(errors));
   }
   Scene scene = build(doc, source_dir);
-  auto errors = scene.kind == "simple_shear" ? check_shear(scene) : check_free(scene);
+  auto errors = scene.kind == SceneKind::kSimpleShear ? check_shear(scene) : check_free(scene);
   const auto model_errors = check_contact_models(doc, scene);
   errors.insert(errors.end(), model_errors.begin(), model_errors.end());
   if (!errors.empty()) fail(std::move(errors));

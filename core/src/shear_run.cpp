@@ -192,7 +192,7 @@ class ShearDriver {
 
  private:
   double target_u(double s) const {
-    if (scene_.loading.mode != "cyclic") return s;
+    if (scene_.loading.mode != LoadingMode::kCyclic) return s;
     const double a = amplitude_, phase = std::fmod(s, 4.0 * a);
     if (phase < a) return phase;
     if (phase < 3.0 * a) return 2.0 * a - phase;
@@ -203,7 +203,7 @@ class ShearDriver {
   double next_boundary() const {
     const double every = scene_.output.every_strain * d_.h0;
     double b = (std::floor(d_.start_travelled / every + 1e-9) + 1.0) * every;
-    if (scene_.loading.mode == "cyclic") {
+    if (scene_.loading.mode == LoadingMode::kCyclic) {
       const double cycle = 4.0 * amplitude_;
       b = std::min(b, (std::floor(d_.start_travelled / cycle + 1e-9) + 1.0) * cycle);
     }
@@ -381,7 +381,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
 
   const ShearSeries& out = drv.series();
   write_series(run_dir::in(dir, run_dir::kSeries), out.columns(),
-               {{"scene_kind", "simple_shear"},
+               {{"scene_kind", std::string(to_string(SceneKind::kSimpleShear))},
                 {"normal_stress_target_pa", scene.loading.normal_stress_kpa * 1e3},
                 {"h0_m", drv.driver().h0},
                 {"area_m2", sys->box().size[0] * sys->box().size[2]},
@@ -390,7 +390,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
                 {"code_version", provenance_json()["code_version"]}});
 
   nlohmann::json summary = out.statistics(scene, drv.driver().h0, drv.amplitude());
-  summary["kind"] = "simple_shear";
+  summary["kind"] = std::string(to_string(SceneKind::kSimpleShear));
   summary["particles"] = sys->particles().size();
   summary["free_particles"] = drv.free_particles();
   summary["steps"] = static_cast<std::uint64_t>(drv.driver().step);

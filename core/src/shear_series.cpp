@@ -169,7 +169,7 @@ nlohmann::json ShearSeries::statistics(const Scene& scene, double h0, double amp
   const std::size_t n = size();
   if (n == 0) return out;
   const auto& travelled = data_.at("travelled_strain");
-  const bool cyclic = scene.loading.mode == "cyclic";
+  const bool cyclic = scene.loading.mode == LoadingMode::kCyclic;
   const double cycle = 4.0 * amplitude / h0;  // strain path per cycle
 
   // Window: samples whose interval starts at or after the window start.

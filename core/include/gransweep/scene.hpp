@@ -5,7 +5,9 @@
 
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gransweep/box.hpp"
@@ -13,6 +15,30 @@
 #include "gransweep/vec.hpp"
 
 namespace gransweep {
+
+// The kinds of scene and of shear loading, each named once as the scene JSON spells it
+// (the schema's enums).
+enum class SceneKind { kFree, kSimpleShear };
+enum class LoadingMode { kMonotonic, kCyclic };
+
+constexpr std::string_view to_string(SceneKind k) {
+  return k == SceneKind::kSimpleShear ? "simple_shear" : "free";
+}
+constexpr std::string_view to_string(LoadingMode m) {
+  return m == LoadingMode::kCyclic ? "cyclic" : "monotonic";
+}
+// From the scene's spelling; throws std::invalid_argument for any other (the schema's
+// enum admits none, so that is a bug).
+inline SceneKind scene_kind_named(std::string_view name) {
+  if (name == to_string(SceneKind::kFree)) return SceneKind::kFree;
+  if (name == to_string(SceneKind::kSimpleShear)) return SceneKind::kSimpleShear;
+  throw std::invalid_argument("no scene kind \"" + std::string(name) + "\"");
+}
+inline LoadingMode loading_mode_named(std::string_view name) {
+  if (name == to_string(LoadingMode::kMonotonic)) return LoadingMode::kMonotonic;
+  if (name == to_string(LoadingMode::kCyclic)) return LoadingMode::kCyclic;
+  throw std::invalid_argument("no loading mode \"" + std::string(name) + "\"");
+}
 
 struct ParticleInit {
   Vec3 x = Vec3::Zero();
@@ -88,19 +114,19 @@ struct SpecimenSpec {
 
 struct Loading {
   double normal_stress_kpa = 700;
-  std::string mode = "monotonic";  // "monotonic" | "cyclic"
-  double shear_velocity = 0.1;     // m/s, top platen in +x
-  double max_strain = 0.25;        // monotonic
-  double strain_amplitude = 0.2;   // cyclic: triangular between +-amplitude
-  int cycles = 1;                  // cyclic
+  LoadingMode mode = LoadingMode::kMonotonic;
+  double shear_velocity = 0.1;    // m/s, top platen in +x
+  double max_strain = 0.25;       // monotonic
+  double strain_amplitude = 0.2;  // cyclic: triangular between +-amplitude
+  int cycles = 1;                 // cyclic
   // Steady-state statistics window in strain (monotonic); cyclic runs use every cycle
   // after the first.
   double steady_from = 0.1;
 };
 
 struct Scene {
-  std::string kind = "free";  // "free" | "simple_shear"
-  std::string source_dir;     // directory of the scene file, for relative paths
+  SceneKind kind = SceneKind::kFree;
+  std::string source_dir;  // directory of the scene file, for relative paths
   Box box;
   double density = 2650.0;      // kg/m^3
   Vec3 gravity = Vec3::Zero();  // m/s^2, free scenes; zero = no gravity (costs nothing)

@@ -18,7 +18,7 @@ namespace gransweep {
 enum SceneKinds : unsigned { kFreeScene = 1, kShearScene = 2, kBothKinds = 3 };
 
 // The kind bit of a Scene::kind string ("free" or "simple_shear").
-SceneKinds kind_bit(const std::string& kind);
+SceneKinds kind_bit(SceneKind kind);
 
 struct SceneField {
   std::string pointer;  // JSON pointer into the scene document, e.g. "/contact/kn"
@@ -39,7 +39,7 @@ const std::vector<SceneField>& scene_fields();
 
 // The pointer of the field of `kind` whose last key is `key` ("dt" gives /time/dt in a
 // free scene, /numerics/dt in a simple_shear one), for error messages.
-std::string pointer_for(const std::string& kind, const std::string& key);
+std::string pointer_for(SceneKind kind, const std::string& key);
 
 // Fills `scene` from a schema-valid document through the table. scene.kind and
 // scene.source_dir must be set first (a relative specimen.file is joined to source_dir
