@@ -121,7 +121,7 @@ class ShearDriver {
       : scene_(scene), dir_(dir), dt_(dt), sys_(sys), d_(d), series_(std::move(series)) {
     const Box& box = sys_.box();
     area_ = box.size[0] * box.size[2];
-    servo_ = make_servo(scene, box, sys_.particles(), dt,
+    servo_ = make_servo(scene.contact, scene.loading, scene.numerics, box, sys_.particles(), dt,
                         std::max(1.0, 10.0 * scene.loading.shear_velocity));
     const Loading& L = scene.loading;
     amplitude_ = L.strain_amplitude * d_.h0;
@@ -389,7 +389,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
                 {"energy_modes", energy_mode_names()},
                 {"code_version", provenance_json()["code_version"]}});
 
-  nlohmann::json summary = out.statistics(scene, drv.driver().h0, drv.amplitude());
+  nlohmann::json summary = out.statistics(scene.loading, drv.driver().h0, drv.amplitude());
   summary["kind"] = std::string(to_string(SceneKind::kSimpleShear));
   summary["particles"] = sys->particles().size();
   summary["free_particles"] = drv.free_particles();

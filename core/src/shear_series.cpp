@@ -164,16 +164,16 @@ ShearSeries ShearSeries::from_arrays(const std::map<std::string, std::vector<dou
   return s;
 }
 
-nlohmann::json ShearSeries::statistics(const Scene& scene, double h0, double amplitude) const {
+nlohmann::json ShearSeries::statistics(const Loading& loading, double h0, double amplitude) const {
   nlohmann::json out;
   const std::size_t n = size();
   if (n == 0) return out;
   const auto& travelled = data_.at("travelled_strain");
-  const bool cyclic = scene.loading.mode == LoadingMode::kCyclic;
+  const bool cyclic = loading.mode == LoadingMode::kCyclic;
   const double cycle = 4.0 * amplitude / h0;  // strain path per cycle
 
   // Window: samples whose interval starts at or after the window start.
-  const double from = cyclic ? (scene.loading.cycles > 1 ? cycle : 0.0) : scene.loading.steady_from;
+  const double from = cyclic ? (loading.cycles > 1 ? cycle : 0.0) : loading.steady_from;
   std::size_t lo = 0;
   while (lo < n && (lo == 0 ? 0.0 : travelled[lo - 1]) < from * (1 - 1e-9)) ++lo;
   if (lo >= n) lo = n - 1;
@@ -205,7 +205,7 @@ nlohmann::json ShearSeries::statistics(const Scene& scene, double h0, double amp
     for (std::size_t k = 0; k < me.size(); ++k) gap[k] = me[k] + ms[k] - (mu[k] + md[k]);
     out["mu_consistency"] = mean_of(gap);
   }
-  const double target = scene.loading.normal_stress_kpa * 1e3;
+  const double target = loading.normal_stress_kpa * 1e3;
   const auto sigma = window("sigma_n");
   const double sigma_mean = mean_of(sigma);
   out["sigma_n_mean"] = sigma_mean;
@@ -307,7 +307,7 @@ nlohmann::json ShearSeries::statistics(const Scene& scene, double h0, double amp
     std::vector<std::string> dissipation;  // every mode's, then the dampers'
     for (const EnergyMode& m : kEnergyModes) dissipation.push_back(mode_column("dissipated_", m));
     for (const char* name : {"damped_normal", "damped_tangential"}) dissipation.push_back(name);
-    for (int c = 0; c < scene.loading.cycles && first < n; ++c) {
+    for (int c = 0; c < loading.cycles && first < n; ++c) {
       std::size_t last = first;
       while (last < n && travelled[last] <= (c + 1) * cycle * (1 + 1e-9) + 1.5 * per_step) ++last;
       if (last == first) break;

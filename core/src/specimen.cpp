@@ -158,31 +158,34 @@ double PlatenServo::accumulate(double summed_error, double measured_stress) cons
 // walton_braun; for a stiffness that grows with the overlap, the tangent stiffness of two
 // mean spheres (R* = r_mean / 2) carrying sigma_n d_mean^2.
 namespace {
-double servo_stiffness(const Scene& scene, const Particles& particles) {
+double servo_stiffness(const ContactParams& contact, double target_stress,
+                       const Particles& particles) {
   double r_sum = 0;
   for (double r : particles.r) r_sum += r;
   const double r_mean = r_sum / static_cast<double>(particles.size());
-  const double force = scene.loading.normal_stress_kpa * 1e3 * 4 * r_mean * r_mean;
+  const double force = target_stress * 4 * r_mean * r_mean;
   double k = 0;
-  NormalModels::visit(scene.contact.normal_model, [&](auto model) {
-    k = decltype(model)::type::servo_stiffness(scene.contact, 0.5 * r_mean, force);
+  NormalModels::visit(contact.normal_model, [&](auto model) {
+    k = decltype(model)::type::servo_stiffness(contact, 0.5 * r_mean, force);
   });
   return k;
 }
 }  // namespace
 
-PlatenServo make_servo(const Scene& scene, const Box& box, const Particles& particles, double dt,
-                       double max_speed) {
+PlatenServo make_servo(const ContactParams& contact, const Loading& loading,
+                       const Numerics& numerics, const Box& box, const Particles& particles,
+                       double dt, double max_speed) {
   double mass = 0;
   for (double m : particles.m) mass += m;
-  const double stiffness = servo_stiffness(scene, particles);
+  const double target_stress = loading.normal_stress_kpa * 1e3;
+  const double stiffness = servo_stiffness(contact, target_stress, particles);
   const double contact_time = std::sqrt(mass / static_cast<double>(particles.size()) / stiffness);
   PlatenServo s;
-  s.target_stress = scene.loading.normal_stress_kpa * 1e3;
+  s.target_stress = target_stress;
   s.area = box.size[0] * box.size[2];
   s.dt_over_contact_time = dt / contact_time;
-  s.gain_per_step = std::min(0.5, scene.numerics.servo_gain * dt / contact_time);
-  s.integral_gain = scene.numerics.servo_integral;
+  s.gain_per_step = std::min(0.5, numerics.servo_gain * dt / contact_time);
+  s.integral_gain = numerics.servo_integral;
   s.stiffness = stiffness;
   s.max_speed = max_speed;
   return s;
@@ -279,7 +282,8 @@ PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProg
   sys.open_axis_with_platens(1, group);
   // Settling speed cap independent of the shear velocity: preparation must not depend
   // on the shear phase's settings.
-  const PlatenServo servo = make_servo(scene, sys.box(), sys.particles(), dt, 1.0);
+  const PlatenServo servo =
+      make_servo(scene.contact, scene.loading, scene.numerics, sys.box(), sys.particles(), dt, 1.0);
   std::size_t platen_contacts = 0;
   for (steps = 0; steps < prep.max_steps; ++steps) {
     const double sigma = sys.group_force(Group::kTopPlaten)[1] / servo.area;

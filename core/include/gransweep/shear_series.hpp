@@ -48,7 +48,7 @@ class ShearSeries {
   // Flat statistics over the steady window (monotonic: travelled strain >= steady_from;
   // cyclic: every cycle after the first), per-cycle statistics for cyclic runs, the
   // detected start of the steady state (monotonic runs) and the warnings.
-  nlohmann::json statistics(const Scene& scene, double h0, double amplitude) const;
+  nlohmann::json statistics(const Loading& loading, double h0, double amplitude) const;
 
  private:
   std::map<std::string, std::vector<double>> data_;

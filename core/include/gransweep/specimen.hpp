@@ -67,7 +67,9 @@ struct PlatenServo {
   // part never asks for more than the target stress (no wind-up while contact is lost).
   double accumulate(double summed_error, double measured_stress) const;
 };
-PlatenServo make_servo(const Scene& scene, const Box& box, const Particles& particles, double dt,
-                       double max_speed);
+// The servo for a contact law, a target stress (loading) and the numerics' gains.
+PlatenServo make_servo(const ContactParams& contact, const Loading& loading,
+                       const Numerics& numerics, const Box& box, const Particles& particles,
+                       double dt, double max_speed);
 
 }  // namespace gransweep
