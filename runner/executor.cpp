@@ -37,6 +37,7 @@
 #include "job_queue.hpp"
 #include "precision.hpp"
 #include "run_dir.hpp"
+#include "run_display.hpp"
 #include "runner_lock.hpp"
 #include "worker_command.hpp"
 
@@ -122,7 +123,6 @@ class Runner {
     workers_ = o.workers > 0 ? o.workers : core_count();
     threads_ = std::max(1, core_count() / workers_);
     runs_root_ = fs::absolute(fs::path(o.db_path + ".runs")).lexically_normal();
-    tty_ = ::isatty(STDERR_FILENO) != 0;
   }
 
   // The loop, stopped cleanly if the database's file system fills up (see disk_reserve.hpp).
@@ -139,7 +139,6 @@ class Runner {
   int run_jobs() {
     recover();
     grow_precision_points(db_, o_.campaign);  // what a killed runner may not have added
-    start_ = Clock::now();
     auto next_claim = Clock::now();
     auto next_cancel_check = Clock::now();
     while (true) {
@@ -175,14 +174,9 @@ class Runner {
       return exit_code::kStoppedBySignal;
     }
     progress(true);
-    auto c = counts();
-    std::cerr << "dem-sweep: finished: " << c["done"] << " done, " << c["failed"] << " failed"
-              << (c["cancelled"] ? ", " + std::to_string(c["cancelled"]) + " cancelled" : "")
-              << (c["failed"] ? " (dem-sweep status lists the failures, dem-sweep retry "
-                                "queues them again)"
-                              : "")
-              << "\n";
-    return c["failed"] > 0 ? exit_code::kJobsFailed : exit_code::kDone;
+    const JobCounts c = counts();
+    std::cerr << finished_line(c) << "\n";
+    return finished_exit_code(c);
   }
 
   // Stops every worker without writing their outcome (the database takes no writes), then
@@ -290,45 +284,10 @@ class Runner {
     return out;
   }
 
-  std::map<std::string, long long> counts() {
-    std::map<std::string, long long> out;
-    Statement s(db_.handle(),
-                in_scope("SELECT state, count(*) FROM jobs WHERE ", " GROUP BY state").c_str());
-    s.bind(1, o_.campaign);
-    while (s.step()) out[s.column_text(0)] = s.column_int(1);
-    return out;
-  }
+  JobCounts counts() { return scope_counts(db_, o_.campaign); }
 
   void progress(bool final) {
-    if (o_.quiet) return;
-    const auto now = Clock::now();
-    if (!final && now - last_progress_ < std::chrono::seconds(1)) return;
-    auto c = counts();
-    std::ostringstream line;
-    line << "done " << c["done"] << " / running " << c["running"] << " / failed " << c["failed"]
-         << " / pending " << c["pending"];
-    // Off a terminal, a new line only when the counts change (not for every ETA tick).
-    const std::string counts_text = line.str();
-    line << ", ETA ";
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const long long left = c["pending"] + c["running"];
-    if (left == 0) {
-      line << "0 s";
-    } else if (finished_here_ > 0 && elapsed > 0) {
-      line << static_cast<long long>(
-                  elapsed / static_cast<double>(finished_here_) * static_cast<double>(left) + 0.5)
-           << " s";
-    } else {
-      line << "--";
-    }
-    const std::string text = line.str();
-    last_progress_ = now;
-    if (tty_) {
-      std::cerr << "\r" << text << "\033[K" << (final ? "\n" : "") << std::flush;
-    } else if (counts_text != last_line_ || final) {
-      std::cerr << text << "\n" << std::flush;
-    }
-    last_line_ = counts_text;
+    if (!o_.quiet) display_.update(counts(), final);
   }
 
   // Claims up to n pending jobs (one transaction) and starts their workers.
@@ -355,7 +314,7 @@ class Runner {
     }
     if (plan.kind == RunDirPlan::kIngest) {
       ingest_summary(db_, hash, c.scene_json, plan.summary);
-      ++finished_here_;
+      display_.job_finished();
       return false;
     }
     const fs::path& dir = plan.dir;
@@ -483,7 +442,7 @@ class Runner {
     if (exited && code == 0) {
       try {
         ingest_summary(db_, w.hash, w.scene_json, read_summary(w.run_dir));
-        ++finished_here_;
+        display_.job_finished();
       } catch (const SummaryError& e) {
         mark(w.hash, "failed", 0, e.what());
       }
@@ -496,7 +455,7 @@ class Runner {
       return;
     }
     record_failed_attempt(db_, w.hash, w.run_dir, {code, !exited, w.resumed, tail});
-    ++finished_here_;
+    display_.job_finished();
   }
 
   // Workers whose job is no longer 'running' (cancelled) are SIGTERMed.
@@ -547,11 +506,8 @@ class Runner {
   std::size_t claimed_ = 0;  // by the latest claim
   int workers_ = 1, threads_ = 1;
   fs::path runs_root_;
-  bool tty_ = false;
   std::map<pid_t, Worker> live_;
-  Clock::time_point start_, last_progress_{};
-  std::string last_line_;
-  long long finished_here_ = 0;
+  ProgressDisplay display_{o_.quiet, "running"};
 };
 
 }  // namespace

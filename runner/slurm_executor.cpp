@@ -23,6 +23,7 @@
 #include "job_queue.hpp"
 #include "precision.hpp"
 #include "run_dir.hpp"
+#include "run_display.hpp"
 #include "runner_lock.hpp"
 #include "worker_command.hpp"
 
@@ -117,34 +118,15 @@ class SlurmRunner {
                 << " jobs stay with Slurm: the next dem-sweep run --executor slurm adopts them\n";
       return exit_code::kStoppedBySignal;
     }
-    std::cerr << "dem-sweep: finished: " << c.at("done") << " done, " << c.at("failed") << " failed"
-              << (c.at("cancelled") ? ", " + std::to_string(c.at("cancelled")) + " cancelled" : "")
-              << (c.at("failed") ? " (dem-sweep status lists the failures, dem-sweep retry "
-                                   "queues them again)"
-                                 : "")
-              << "\n";
-    return c.at("failed") > 0 ? exit_code::kJobsFailed : exit_code::kDone;
+    display_.update(c, true);
+    std::cerr << finished_line(c) << "\n";
+    return finished_exit_code(c);
   }
 
  private:
-  std::map<std::string, long long> counts() {
-    std::map<std::string, long long> out = {
-        {"pending", 0}, {"running", 0}, {"done", 0}, {"failed", 0}, {"cancelled", 0}};
-    Statement s(db_.handle(),
-                in_scope("SELECT state, count(*) FROM jobs WHERE ", " GROUP BY state").c_str());
-    s.bind(1, o_.campaign);
-    while (s.step()) out[s.column_text(0)] = s.column_int(1);
-    return out;
-  }
+  JobCounts counts() { return scope_counts(db_, o_.campaign); }
 
-  void progress(const std::map<std::string, long long>& c) {
-    if (o_.quiet) return;
-    std::ostringstream line;
-    line << "done " << c.at("done") << " / in Slurm " << c.at("running") << " / failed "
-         << c.at("failed") << " / pending " << c.at("pending");
-    if (line.str() != last_line_) std::cerr << line.str() << "\n" << std::flush;
-    last_line_ = line.str();
-  }
+  void progress(const JobCounts& c) { display_.update(c, false); }
 
   long long cluster_max_array_size() {
     const CommandResult r = run_command({"scontrol", "show", "config"});
@@ -253,6 +235,7 @@ class SlurmRunner {
       const std::string tail = log_tail(j.run_dir / gransweep::run_dir::kWorkerLog);
       if (!tail.empty()) error += "\n" + tail;
       record_failed_attempt(db_, j.hash, j.run_dir, {std::nullopt, /*killed=*/true, false, error});
+      display_.job_finished();
     }
   }
 
@@ -271,6 +254,7 @@ class SlurmRunner {
           {code, code > 128, resumed, log_tail(j.run_dir / gransweep::run_dir::kWorkerLog)});
     }
     fs::remove(j.run_dir / kExitFile, ec);
+    display_.job_finished();
   }
 
   // Prepares a claimed job's run directory; returns its task line (worker_command.hpp), or empty
@@ -370,7 +354,7 @@ class SlurmRunner {
   long long max_array_ = 1001;
   long long batches_ = 0;
   std::map<std::string, int> missing_;
-  std::string last_line_;
+  ProgressDisplay display_{o_.quiet, "in Slurm"};
 };
 
 }  // namespace

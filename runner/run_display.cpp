@@ -1,0 +1,78 @@
+#include "run_display.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <iostream>
+#include <sstream>
+
+#include "campaign_db.hpp"
+#include "gransweep/exit_codes.hpp"
+#include "job_queue.hpp"
+
+namespace gransweep::runner {
+
+JobCounts scope_counts(CampaignDb& db, long long campaign) {
+  JobCounts out = {{"pending", 0}, {"running", 0}, {"done", 0}, {"failed", 0}, {"cancelled", 0}};
+  Statement s(db.handle(), in_scope("SELECT state, count(*) FROM jobs WHERE ", " GROUP BY state"));
+  s.bind(1, campaign);
+  while (s.step()) out[s.column_text(0)] = s.column_int(1);
+  return out;
+}
+
+std::string finished_line(const JobCounts& c) {
+  std::string line = "dem-sweep: finished: " + std::to_string(c.at("done")) + " done, " +
+                     std::to_string(c.at("failed")) + " failed";
+  if (c.at("cancelled")) line += ", " + std::to_string(c.at("cancelled")) + " cancelled";
+  if (c.at("failed"))
+    line += " (dem-sweep status lists the failures, dem-sweep retry queues them again)";
+  return line;
+}
+
+int finished_exit_code(const JobCounts& c) {
+  return c.at("failed") > 0 ? exit_code::kJobsFailed : exit_code::kDone;
+}
+
+ProgressDisplay::ProgressDisplay(bool quiet, std::string running_label)
+    : quiet_(quiet),
+      tty_(::isatty(STDERR_FILENO) != 0),
+      running_label_(std::move(running_label)),
+      start_(Clock::now()),
+      last_finish_(start_) {}
+
+void ProgressDisplay::job_finished() {
+  ++finished_;
+  last_finish_ = Clock::now();
+}
+
+void ProgressDisplay::update(const JobCounts& c, bool final) {
+  if (quiet_) return;
+  const auto now = Clock::now();
+  if (!final && now - last_shown_ < std::chrono::seconds(1)) return;
+  std::ostringstream line;
+  line << "done " << c.at("done") << " / " << running_label_ << " " << c.at("running")
+       << " / failed " << c.at("failed") << " / pending " << c.at("pending");
+  const std::string counts_text = line.str();
+  line << ", ETA ";
+  const long long left = c.at("pending") + c.at("running");
+  if (left == 0) {
+    line << "0 s";
+  } else if (finished_ > 0) {
+    const double per_job = std::chrono::duration<double>(last_finish_ - start_).count() /
+                           static_cast<double>(finished_);
+    const double since = std::chrono::duration<double>(now - last_finish_).count();
+    line << static_cast<long long>(std::max(0.0, per_job * static_cast<double>(left) - since) + 0.5)
+         << " s";
+  } else {
+    line << "--";
+  }
+  last_shown_ = now;
+  if (tty_) {
+    std::cerr << "\r" << line.str() << "\033[K" << (final ? "\n" : "") << std::flush;
+  } else if (counts_text != last_counts_ || final) {
+    std::cerr << line.str() << "\n" << std::flush;
+  }
+  last_counts_ = counts_text;
+}
+
+}  // namespace gransweep::runner
