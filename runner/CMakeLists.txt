@@ -1,10 +1,10 @@
-# The campaign service: sweep specs, the SQLite campaign database and dem-sweep.
-# It talks to the kernel only through the scene loader (validation, defaults) here and,
-# later, through dem-run's command line and run directories.
+#The campaign service : sweep specs, the SQLite campaign database and dem - sweep.
+#It talks to the kernel only through the scene loader(validation, defaults) here and,
+#later, through dem - run's command line and run directories.
 find_package(SQLite3 REQUIRED)
 
-# The sweep schema and the database schema are embedded, so dem-sweep validates with and
-# creates exactly what it was built against.
+#The sweep schema and the database schema are embedded, so dem - sweep validates with and
+#creates exactly what it was built against.
 set(GRANSWEEP_RUNNER_EMBED ${CMAKE_CURRENT_BINARY_DIR}/gransweep/runner_embedded.hpp)
 set(GRANSWEEP_RUNNER_EMBED_FILES ${CMAKE_CURRENT_SOURCE_DIR}/sweep.schema.json
                                  ${CMAKE_CURRENT_SOURCE_DIR}/schema.sql)
@@ -37,21 +37,22 @@ target_compile_definitions(gransweep_runner PRIVATE
 add_executable(dem-sweep apps/dem_sweep.cpp)
 target_link_libraries(dem-sweep PRIVATE gransweep_runner CLI11::CLI11)
 
-# Queries over the generated views results_by_params and results_by_point (dem-sweep
-# query); Boost.Math (header-only) gives the t quantiles of the point intervals.
+#Queries over the generated views results_by_params and results_by_point(dem - sweep
+#query); Boost.Math(header - only) gives the t quantiles of the point intervals.
 find_package(Boost 1.74 REQUIRED)
 target_sources(gransweep_runner PRIVATE results_view.cpp result_columns.cpp point_view.cpp t_quantile.cpp
                                         where_parser.cpp query.cpp)
 target_link_libraries(gransweep_runner PRIVATE Boost::headers)
 target_sources(dem-sweep PRIVATE query_command.cpp)
 
-# The local executor (dem-sweep run, retry, cancel): runner lock, worker pool, ingest.
+#The local executor(dem - sweep run, retry, cancel) : runner lock, worker pool, ingest.
 target_sources(gransweep_runner PRIVATE runner_lock.cpp ingest.cpp run_dir.cpp run_dir_file.cpp
                                         disk_reserve.cpp job_queue.cpp
-                                        command.cpp worker_command.cpp run_display.cpp executor.cpp
+                                        command.cpp worker_command.cpp worker_process.cpp run_display.cpp
+                                        executor.cpp
                                         slurm_executor.cpp)
 target_sources(dem-sweep PRIVATE executor_command.cpp)
-# Fallback location of the worker: the dem-run this build makes.
+#Fallback location of the worker : the dem - run this build makes.
 set_property(SOURCE executor.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              GRANSWEEP_DEM_RUN_PATH="$<TARGET_FILE:dem-run>")
 add_dependencies(dem-sweep dem-run)
