@@ -28,12 +28,45 @@ void exec(sqlite3* db, const std::string& sql) {
 // The SQL expression reading a pointer's value from c.params_json. SQLite's JSON path
 // quotes an object label in double quotes without escapes, so a key holding '"' or '\'
 // is read through json_each instead.
-std::string param_expression(const std::string& pointer) {
+std::string swept_value(const std::string& pointer) {
   if (pointer.find_first_of("\"\\") == std::string::npos) {
     return "json_extract(c.params_json, " + sql_literal("$.\"" + pointer + "\"") + ")";
   }
   return "(SELECT p.value FROM json_each(c.params_json) p WHERE p.key = " + sql_literal(pointer) +
          ")";
+}
+
+// The JSON path of a pointer's value in j.scene_json, or "" when the path cannot spell
+// it (a key holding '"' or '\\').
+std::string scene_path(const std::string& pointer) {
+  std::string path = "$";
+  std::size_t at = 1;
+  while (at <= pointer.size() && !pointer.empty()) {
+    const std::size_t end = std::min(pointer.find('/', at), pointer.size());
+    std::string token;
+    for (std::size_t i = at; i < end; ++i) {
+      if (pointer[i] == '~' && i + 1 < end && (pointer[i + 1] == '0' || pointer[i + 1] == '1')) {
+        token += pointer[++i] == '1' ? '/' : '~';
+      } else {
+        token += pointer[i];
+      }
+    }
+    if (token.find_first_of("\"\\") != std::string::npos) return {};
+    const bool index = !token.empty() && token.find_first_not_of("0123456789") == std::string::npos;
+    path += index ? "[" + token + "]" : ".\"" + token + "\"";
+    at = end + 1;
+  }
+  return path;
+}
+
+// A parameter's value in a row: the campaign's swept value or, for a campaign that does
+// not sweep it, the job's own scene value (its resolved scene has every default), so no
+// row shows NULL for a value its run had.
+std::string param_expression(const std::string& pointer) {
+  const std::string path = scene_path(pointer);
+  if (path.empty()) return swept_value(pointer);
+  return "coalesce(" + swept_value(pointer) + ", json_extract(j.scene_json, " + sql_literal(path) +
+         "))";
 }
 
 }  // namespace

@@ -82,8 +82,9 @@ CREATE TABLE provenance (
 --   one per scene pointer found in ANY campaign_jobs.params_json of the database, sorted
 --     by pointer and named by the pointer without its leading slash, '/' turned into '.'
 --     and ~1, ~0 unescaped: "contact.mu_p" = json_extract(params_json, '$."/contact/mu_p"'),
---     "contact.mu_r", "loading.shear_velocity", "specimen.seed" (repeats), ...; NULL in the
---     rows of a campaign that does not sweep it,
+--     "contact.mu_r", "loading.shear_velocity", "specimen.seed" (repeats), ...; in the rows of a
+--     campaign that does not sweep it, the job's own value from jobs.scene_json (every
+--     default filled in): coalesce(swept value, json_extract(j.scene_json, '$."contact"."mu_r"')),
 --   then every results column but summary_json, in the generated order (result_columns.hpp:
 --     "mu_s_mean", ..., "energy.dissipated.normal", ...), NULL for a done job without a
 --     results row.

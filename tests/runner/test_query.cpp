@@ -198,8 +198,10 @@ TEST_F(QueryTest, ViewGrowsWithNewParametersAndCampaigns) {
   EXPECT_EQ(db.rows("SELECT campaign_id, \"contact.mu_p\", \"contact.mu_r\", "
                     "\"loading.shear_velocity\", \"specimen.seed\", mu_s_mean "
                     "FROM results_by_params ORDER BY 1, 2, 3, 5"),
-            (Rows{"1|0.1|0|NULL|NULL|0.25", "1|0.4|0.4|NULL|NULL|0.3125", "2|0.1|NULL|0.05|1|0.5",
-                  "2|0.1|NULL|0.05|2|0.5"}));
+            // A campaign that does not sweep a parameter shows its runs' own value (the
+            // defaults: shear_velocity 0.1, seed 1, mu_r 0.4), never NULL.
+            (Rows{"1|0.1|0|0.1|1|0.25", "1|0.4|0.4|0.1|1|0.3125", "2|0.1|0.4|0.05|1|0.5",
+                  "2|0.1|0.4|0.05|2|0.5"}));
   // --campaign narrows to one campaign.
   r = query("--campaign 2 --format csv --columns campaign_id,specimen.seed,mu_s_mean");
   ASSERT_EQ(r.exit_code, 0) << r.err;
