@@ -47,7 +47,7 @@ endif()
 
 add_compile_options(-Wall -Wextra)
 if(GRANSWEEP_FUZZ)
-  # Clang, unlike GCC, flags the unused kClass of explicit specializations (h5_io.cpp).
+  # Clang, unlike GCC, flags the unused kClass of explicit specializations (h5_helpers.hpp).
   add_compile_options(-Wno-unused-const-variable)
 endif()
 if(GRANSWEEP_SANITIZE)
@@ -66,6 +66,17 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 # Boost.Math (header-only): Student t quantiles for the tests of the error estimates.
 find_package(Boost 1.74 REQUIRED CONFIG COMPONENTS headers)
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
+# HDF5 (C++ API) for checkpoints, specimens, series and snapshots (core/src/h5_helpers.hpp
+# and its users), and for the tests that read or damage such files themselves.
+# Only the CXX component: the C one needs the C language enabled (FindHDF5 try-compiles a
+# .c file), and HDF5_LIBRARIES of the CXX component already holds libhdf5 itself.
+# HDF5_DEFINITIONS is left out on purpose: h5c++ reports -DHDF_NO_NAMESPACE there.
+find_package(HDF5 REQUIRED COMPONENTS CXX)
+# One target for HDF5 users: gransweep_core links it privately (its public headers name no
+# HDF5 type), and the tests that open HDF5 files themselves link it too.
+add_library(gransweep_hdf5 INTERFACE)
+target_include_directories(gransweep_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(gransweep_hdf5 INTERFACE ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 
 # The code version stamped into every summary (git describe at configure time).
 execute_process(
@@ -98,7 +109,7 @@ if(GRANSWEEP_BUILD_TESTS)
     add_executable(${target} ${CMAKE_SOURCE_DIR}/tests/stability/stability_support.cpp ${source})
     target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR}/tests
                                ${CMAKE_SOURCE_DIR}/tests/stability)
-    target_link_libraries(${target} PRIVATE gransweep_core GTest::gtest_main)
+    target_link_libraries(${target} PRIVATE gransweep_core gransweep_hdf5 GTest::gtest_main)
     target_compile_definitions(${target} PRIVATE
       DEM_RUN_PATH="$<TARGET_FILE:dem-run>"
       GRANSWEEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "gransweep/h5_io.hpp"
 #include "gransweep/shear_run.hpp"
 #include "gransweep/specimen.hpp"
+#include "gransweep/state_file.hpp"
 
 namespace gransweep::bench {
 namespace {

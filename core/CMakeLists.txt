@@ -1,8 +1,3 @@
-# HDF5 (C++ API) for checkpoints, specimens, series and snapshots (src/h5_io.cpp).
-# Only the CXX component: the C one needs the C language enabled (FindHDF5 try-compiles a
-# .c file), and HDF5_LIBRARIES of the CXX component already holds libhdf5 itself.
-# HDF5_DEFINITIONS is left out on purpose: h5c++ reports -DHDF_NO_NAMESPACE there.
-find_package(HDF5 REQUIRED COMPONENTS CXX)
 # OpenSSL's libcrypto for SHA-256 (src/sha256.cpp).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
@@ -56,7 +51,10 @@ add_library(gransweep_core
   src/parallel.cpp
   src/summary.cpp
   src/free_run.cpp
-  src/h5_io.cpp
+  src/h5_helpers.cpp
+  src/state_file.cpp
+  src/series_file.cpp
+  src/snapshot_file.cpp
   src/specimen.cpp
   src/shear_series.cpp
   src/shear_run.cpp
@@ -76,9 +74,9 @@ target_link_libraries(gransweep_core PUBLIC Eigen3::Eigen nlohmann_json::nlohman
 # heuristics give up on them in a function that large and call them out of line.
 target_compile_definitions(gransweep_core PUBLIC
   "EIGEN_STRONG_INLINE=inline __attribute__((always_inline))")
-# PUBLIC: h5_io.hpp includes <H5Cpp.h>.
-target_include_directories(gransweep_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(gransweep_core PUBLIC ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
+# PRIVATE: only src/ includes <H5Cpp.h> (h5_helpers.hpp); the public headers
+# (state_file.hpp, series_file.hpp, snapshot_file.hpp) name no HDF5 type.
+target_link_libraries(gransweep_core PRIVATE gransweep_hdf5)
 target_link_libraries(gransweep_core PRIVATE OpenSSL::Crypto)
 # Only summary.cpp sees the version, so a new commit recompiles one file, not the kernel.
 set_source_files_properties(src/summary.cpp PROPERTIES COMPILE_DEFINITIONS

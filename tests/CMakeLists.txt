@@ -24,7 +24,9 @@ add_executable(gransweep_tests
   test_blocking_error.cpp
   test_mser.cpp
 )
-target_link_libraries(gransweep_tests PRIVATE gransweep_core Boost::headers GTest::gtest_main)
+# gransweep_hdf5: test_h5_io.cpp and test_shear.cpp open HDF5 files themselves.
+target_link_libraries(gransweep_tests PRIVATE gransweep_core gransweep_hdf5 Boost::headers
+                                              GTest::gtest_main)
 target_compile_definitions(gransweep_tests PRIVATE
   DEM_RUN_PATH="$<TARGET_FILE:dem-run>"
   GRANSWEEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

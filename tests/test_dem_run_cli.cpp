@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "gransweep/h5_io.hpp"
 #include "gransweep/json_schema.hpp"
+#include "gransweep/series_file.hpp"
 #include "gransweep/summary.hpp"
 #include "scratch_dir.hpp"
 

@@ -1,6 +1,7 @@
 // HDF5 files: checkpoints and specimens round-trip bit for bit, damaged files fail with
 // the path in the message, and series and snapshots are readable by h5dump (and the
 // snapshot's XDMF sidecar points at its .h5 by name).
+#include <H5Cpp.h>  // to damage files the way a crash or another program would
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,7 +14,9 @@
 #include <limits>
 #include <sstream>
 
-#include "gransweep/h5_io.hpp"
+#include "gransweep/series_file.hpp"
+#include "gransweep/snapshot_file.hpp"
+#include "gransweep/state_file.hpp"
 
 namespace gransweep {
 namespace {

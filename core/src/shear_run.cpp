@@ -11,14 +11,16 @@
 
 #include "gransweep/errors.hpp"
 #include "gransweep/free_run.hpp"
-#include "gransweep/h5_io.hpp"
 #include "gransweep/input_file.hpp"
 #include "gransweep/layer_structure.hpp"
 #include "gransweep/run_dir_names.hpp"
 #include "gransweep/run_limits.hpp"
 #include "gransweep/run_outputs.hpp"
+#include "gransweep/series_file.hpp"
 #include "gransweep/shear_series.hpp"
+#include "gransweep/snapshot_file.hpp"
 #include "gransweep/specimen.hpp"
+#include "gransweep/state_file.hpp"
 #include "gransweep/summary.hpp"
 #include "gransweep/system.hpp"
 

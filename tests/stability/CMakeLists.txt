@@ -14,7 +14,9 @@ add_executable(gransweep_stability_tests
   test_resume_hard.cpp
 )
 target_include_directories(gransweep_stability_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-target_link_libraries(gransweep_stability_tests PRIVATE gransweep_core GTest::gtest_main)
+# gransweep_hdf5: stability_support.cpp reads series.h5 itself.
+target_link_libraries(gransweep_stability_tests PRIVATE gransweep_core gransweep_hdf5
+                                                        GTest::gtest_main)
 target_compile_definitions(gransweep_stability_tests PRIVATE
   DEM_RUN_PATH="$<TARGET_FILE:dem-run>"
   GRANSWEEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

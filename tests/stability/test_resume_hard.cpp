@@ -8,7 +8,7 @@
 #include <chrono>
 #include <thread>
 
-#include "gransweep/h5_io.hpp"
+#include "gransweep/state_file.hpp"
 #include "stability_support.hpp"
 
 namespace gransweep::testing {

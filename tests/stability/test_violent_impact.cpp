@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <regex>
 
-#include "gransweep/h5_io.hpp"
+#include "gransweep/state_file.hpp"
 #include "stability_support.hpp"
 
 namespace gransweep::testing {

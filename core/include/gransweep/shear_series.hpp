@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "gransweep/energy_ledger.hpp"
-#include "gransweep/h5_io.hpp"
 #include "gransweep/scene.hpp"
+#include "gransweep/series_file.hpp"
 
 namespace gransweep {
 
