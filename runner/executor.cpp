@@ -140,9 +140,10 @@ class Runner {
       return exit_code::kStoppedBySignal;
     }
     progress(true);
-    const JobCounts c = counts();
-    std::cerr << finished_line(c) << "\n";
-    return finished_exit_code(c);
+    const JobCounts runs = scope_counts(db_, o_.campaign, "run"),
+                    specimens = scope_counts(db_, o_.campaign, "specimen");
+    std::cerr << finished_line(runs, specimens) << "\n";
+    return finished_exit_code(runs, specimens);
   }
 
   // Stops every worker without writing their outcome (the database takes no writes), then
@@ -253,7 +254,9 @@ class Runner {
   JobCounts counts() { return scope_counts(db_, o_.campaign); }
 
   void progress(bool final) {
-    if (!o_.quiet) display_.update(counts(), final);
+    if (!o_.quiet)
+      display_.update(scope_counts(db_, o_.campaign, "run"),
+                      scope_counts(db_, o_.campaign, "specimen"), final);
   }
 
   // Claims up to n pending jobs (one transaction) and starts their workers.

@@ -12,25 +12,37 @@
 
 namespace gransweep::runner {
 
-JobCounts scope_counts(CampaignDb& db, long long campaign) {
+JobCounts scope_counts(CampaignDb& db, long long campaign, const char* role) {
   JobCounts out = {{"pending", 0}, {"running", 0}, {"done", 0}, {"failed", 0}, {"cancelled", 0}};
-  Statement s(db.handle(), in_scope("SELECT state, count(*) FROM jobs WHERE ", " GROUP BY state"));
+  Statement s(db.handle(),
+              in_scope("SELECT state, count(*) FROM jobs WHERE (?2 IS NULL OR role = ?2) AND ",
+                       " GROUP BY state"));
   s.bind(1, campaign);
+  if (role) {
+    s.bind(2, std::string(role));
+  } else {
+    s.bind_null(2);
+  }
   while (s.step()) out[s.column_text(0)] = s.column_int(1);
   return out;
 }
 
-std::string finished_line(const JobCounts& c) {
+std::string finished_line(const JobCounts& c, const JobCounts& specimens) {
   std::string line = "dem-sweep: finished: " + std::to_string(c.at("done")) + " done, " +
                      std::to_string(c.at("failed")) + " failed";
   if (c.at("cancelled")) line += ", " + std::to_string(c.at("cancelled")) + " cancelled";
-  if (c.at("failed"))
+  const long long prepared = specimens.at("done"), unprepared = specimens.at("failed");
+  if (prepared + unprepared > 0) {
+    line += "; shared specimens: " + std::to_string(prepared) + " prepared";
+    if (unprepared) line += ", " + std::to_string(unprepared) + " failed";
+  }
+  if (c.at("failed") || unprepared)
     line += " (dem-sweep status lists the failures, dem-sweep retry queues them again)";
   return line;
 }
 
-int finished_exit_code(const JobCounts& c) {
-  return c.at("failed") > 0 ? exit_code::kJobsFailed : exit_code::kDone;
+int finished_exit_code(const JobCounts& c, const JobCounts& specimens) {
+  return c.at("failed") + specimens.at("failed") > 0 ? exit_code::kJobsFailed : exit_code::kDone;
 }
 
 ProgressDisplay::ProgressDisplay(bool quiet, std::string running_label)
@@ -45,16 +57,18 @@ void ProgressDisplay::job_finished() {
   last_finish_ = Clock::now();
 }
 
-void ProgressDisplay::update(const JobCounts& c, bool final) {
+void ProgressDisplay::update(const JobCounts& c, const JobCounts& specimens, bool final) {
   if (quiet_) return;
   const auto now = Clock::now();
   if (!final && now - last_shown_ < std::chrono::seconds(1)) return;
   std::ostringstream line;
   line << "done " << c.at("done") << " / " << running_label_ << " " << c.at("running")
        << " / failed " << c.at("failed") << " / pending " << c.at("pending");
+  const long long preparing = specimens.at("running") + specimens.at("pending");
+  if (preparing) line << " (shared specimens to prepare first: " << preparing << ")";
   const std::string counts_text = line.str();
   line << ", ETA ";
-  const long long left = c.at("pending") + c.at("running");
+  const long long left = c.at("pending") + c.at("running") + preparing;
   if (left == 0) {
     line << "0 s";
   } else if (finished_ > 0) {

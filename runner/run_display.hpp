@@ -10,14 +10,16 @@ namespace gransweep::runner {
 
 class CampaignDb;
 
-// Jobs by state in the runner's scope (campaign 0: all), every state present, zeros too.
+// Jobs by state in the runner's scope (campaign 0: all), every state present, zeros too;
+// with a role ("run" or "specimen"), only the jobs of that role.
 using JobCounts = std::map<std::string, long long>;
-JobCounts scope_counts(CampaignDb& db, long long campaign);
+JobCounts scope_counts(CampaignDb& db, long long campaign, const char* role = nullptr);
 
-// "dem-sweep: finished: 3 done, 1 failed (...)" and the exit code that goes with it:
-// exit_code::kJobsFailed when a job in the scope failed, else kDone.
-std::string finished_line(const JobCounts& c);
-int finished_exit_code(const JobCounts& c);
+// "dem-sweep: finished: 3 done, 1 failed (...)" for the campaigns' jobs, as `status`
+// counts them (the shared specimen preparations are said apart), and the exit code that
+// goes with it: exit_code::kJobsFailed when a job in the scope failed, else kDone.
+std::string finished_line(const JobCounts& runs, const JobCounts& specimens);
+int finished_exit_code(const JobCounts& runs, const JobCounts& specimens);
 
 // The progress line, at most once a second (and always when final): on a terminal one
 // line rewritten in place, elsewhere a new line only when the counts change.
@@ -30,7 +32,8 @@ class ProgressDisplay {
   using Clock = std::chrono::steady_clock;
   ProgressDisplay(bool quiet, std::string running_label);
   void job_finished();  // by this runner
-  void update(const JobCounts& c, bool final);
+  // The campaigns' jobs (as `status` counts them) and the specimen preparations apart.
+  void update(const JobCounts& runs, const JobCounts& specimens, bool final);
 
  private:
   bool quiet_, tty_;

@@ -105,7 +105,7 @@ class SlurmRunner {
       grow_precision_points(db_, o_.campaign);  // after the jobs reconcile() finished
       if (!submit_pending()) return 1;
       const auto c = counts();
-      progress(c);
+      progress();
       if (!o_.follow && c.at("pending") == 0 && c.at("running") == 0) break;
       const auto until = Clock::now() + std::chrono::duration<double>(s_.poll_seconds);
       while (!stop_signal() && Clock::now() < until) {
@@ -118,15 +118,20 @@ class SlurmRunner {
                 << " jobs stay with Slurm: the next dem-sweep run --executor slurm adopts them\n";
       return exit_code::kStoppedBySignal;
     }
-    display_.update(c, true);
-    std::cerr << finished_line(c) << "\n";
-    return finished_exit_code(c);
+    const JobCounts runs = scope_counts(db_, o_.campaign, "run"),
+                    specimens = scope_counts(db_, o_.campaign, "specimen");
+    display_.update(runs, specimens, true);
+    std::cerr << finished_line(runs, specimens) << "\n";
+    return finished_exit_code(runs, specimens);
   }
 
  private:
   JobCounts counts() { return scope_counts(db_, o_.campaign); }
 
-  void progress(const JobCounts& c) { display_.update(c, false); }
+  void progress() {
+    display_.update(scope_counts(db_, o_.campaign, "run"),
+                    scope_counts(db_, o_.campaign, "specimen"), false);
+  }
 
   long long cluster_max_array_size() {
     const CommandResult r = run_command({"scontrol", "show", "config"});

@@ -58,7 +58,10 @@ TEST(SharedSpecimen, OneSpecimenJobServesBothShearJobsWithIdenticalResults) {
 
   auto r = dem_sweep("run --db " + quoted(db.string()) + " --workers 2", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("finished: 3 done, 0 failed"), std::string::npos) << r.err;
+  // The campaign's 2 jobs, as status counts them; the shared preparation apart.
+  EXPECT_NE(r.err.find("finished: 2 done, 0 failed; shared specimens: 1 prepared"),
+            std::string::npos)
+      << r.err;
   EXPECT_EQ(d.text("SELECT state || ' ' || attempts FROM jobs WHERE role = 'specimen'"), "done 1");
   EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE role = 'run' AND state = 'done' AND "
                      "attempts = 1"),
