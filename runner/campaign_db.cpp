@@ -70,14 +70,6 @@ std::vector<std::pair<std::string, SchemaColumns>> schema_tables() {
   return tables;
 }
 
-std::set<std::string> columns_of(sqlite3* db, const std::string& table) {
-  std::set<std::string> have;
-  Statement info(db, "SELECT name FROM pragma_table_info(?)");
-  info.bind(1, table);
-  while (info.step()) have.insert(info.column_text(0));
-  return have;
-}
-
 // The campaign tables the database lacks ("" when it has them all): a file that lacks
 // one is not a campaign database, whatever its user_version says.
 std::string missing_table(sqlite3* db) {

@@ -254,7 +254,7 @@ class Runner {
   JobCounts counts() { return scope_counts(db_, o_.campaign); }
 
   void progress(bool final) {
-    if (!o_.quiet)
+    if (display_.due(final))  // two queries, so at most once a second
       display_.update(scope_counts(db_, o_.campaign, "run"),
                       scope_counts(db_, o_.campaign, "specimen"), final);
   }

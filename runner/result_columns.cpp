@@ -65,13 +65,6 @@ std::vector<ResultColumn> generate() {
   return out;
 }
 
-std::set<std::string> table_columns(sqlite3* db) {
-  std::set<std::string> have;
-  Statement info(db, "SELECT name FROM pragma_table_info('results')");
-  while (info.step()) have.insert(info.column_text(0));
-  return have;
-}
-
 }  // namespace
 
 const std::vector<ResultColumn>& result_columns() {
@@ -115,7 +108,7 @@ void bind_result_value(Statement& stmt, int pos, const ResultColumn& column,
 
 bool add_result_columns(CampaignDb& db) {
   sqlite3* h = db.handle();
-  std::set<std::string> have = table_columns(h);
+  std::set<std::string> have = columns_of(h, "results");
   bool changed = false;
   for (const auto& [old_name, new_name] : renamed_result_columns()) {
     if (!have.count(old_name) || have.count(new_name)) continue;
@@ -124,7 +117,7 @@ bool add_result_columns(CampaignDb& db) {
                 .c_str());
     changed = true;
   }
-  have = table_columns(h);
+  have = columns_of(h, "results");
   std::vector<const ResultColumn*> added;
   for (const ResultColumn& c : result_columns()) {
     if (have.count(c.name)) continue;

@@ -57,10 +57,13 @@ void ProgressDisplay::job_finished() {
   last_finish_ = Clock::now();
 }
 
+bool ProgressDisplay::due(bool final) const {
+  return !quiet_ && (final || Clock::now() - last_shown_ >= std::chrono::seconds(1));
+}
+
 void ProgressDisplay::update(const JobCounts& c, const JobCounts& specimens, bool final) {
-  if (quiet_) return;
+  if (!due(final)) return;
   const auto now = Clock::now();
-  if (!final && now - last_shown_ < std::chrono::seconds(1)) return;
   std::ostringstream line;
   line << "done " << c.at("done") << " / " << running_label_ << " " << c.at("running")
        << " / failed " << c.at("failed") << " / pending " << c.at("pending");

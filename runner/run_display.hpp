@@ -32,6 +32,8 @@ class ProgressDisplay {
   using Clock = std::chrono::steady_clock;
   ProgressDisplay(bool quiet, std::string running_label);
   void job_finished();  // by this runner
+  // Whether update() would show a line now (so callers count only then).
+  bool due(bool final) const;
   // The campaigns' jobs (as `status` counts them) and the specimen preparations apart.
   void update(const JobCounts& runs, const JobCounts& specimens, bool final);
 

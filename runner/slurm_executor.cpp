@@ -129,6 +129,7 @@ class SlurmRunner {
   JobCounts counts() { return scope_counts(db_, o_.campaign); }
 
   void progress() {
+    if (!display_.due(false)) return;
     display_.update(scope_counts(db_, o_.campaign, "run"),
                     scope_counts(db_, o_.campaign, "specimen"), false);
   }
@@ -222,7 +223,7 @@ class SlurmRunner {
       if (exit_file >> code) {
         std::string kind;  // what the task ran: run, prepare or resume (none: an older script)
         exit_file >> kind;
-        finish(j, code, kind == "resume");
+        finish(j, code, kind == task_word(WorkerTask::kResume));
         continue;
       }
       const auto it = state_of.find(j.slurm_job);

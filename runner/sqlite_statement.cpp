@@ -31,6 +31,14 @@ Statement::~Statement() {
   sqlite3_finalize(stmt_);
 }
 
+std::set<std::string> columns_of(sqlite3* db, const std::string& table) {
+  std::set<std::string> have;
+  Statement info(db, "SELECT name FROM pragma_table_info(?)");
+  info.bind(1, table);
+  while (info.step()) have.insert(info.column_text(0));
+  return have;
+}
+
 bool Statement::compiles(sqlite3* db, const std::string& sql) {
   sqlite3_stmt* probe = nullptr;
   const int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &probe, nullptr);

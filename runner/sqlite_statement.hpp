@@ -2,6 +2,7 @@
 // database, the generated views, the queries and the executors alike.
 #pragma once
 
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +26,9 @@ class DbError : public std::runtime_error {
 
 // Throws DbError with what, SQLite's message and its extended result code.
 [[noreturn]] void throw_db_error(sqlite3* db, const std::string& what);
+
+// The column names of a table (empty when there is no such table).
+std::set<std::string> columns_of(sqlite3* db, const std::string& table);
 
 // One prepared statement: SQL holding a second statement is refused (generated SQL, built
 // from names found in a database, can then never smuggle one in). Binds by position
