@@ -139,6 +139,7 @@ CampaignDb CampaignDb::open(const std::string& path, bool read_only) {
     rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
   }
   CampaignDb out(db);  // closes db whatever happens next
+  out.directory_ = std::filesystem::absolute(path).parent_path().lexically_normal();
   if (rc != SQLITE_OK) throw_db_error(db, "cannot open the database \"" + shown + "\"");
   sqlite3_busy_timeout(db, 5000);
   // A database file may come from elsewhere: its schema (views, triggers) gets no
@@ -192,6 +193,7 @@ CampaignDb CampaignDb::open(const std::string& path, bool read_only) {
     if (scalar(db, "PRAGMA user_version") < kSchemaVersion) {
       add_missing_columns(out);
       add_result_columns(out);
+      if (version < 6) out.relativise_run_dirs();
       if (scalar(db, "SELECT count(*) FROM sqlite_schema WHERE name = 'results_by_params'")) {
         refresh_results_view(db);  // they list the results columns
       }
@@ -207,7 +209,8 @@ CampaignDb::~CampaignDb() {
   if (db_) sqlite3_close_v2(db_);
 }
 
-CampaignDb::CampaignDb(CampaignDb&& other) noexcept : db_(other.db_) {
+CampaignDb::CampaignDb(CampaignDb&& other) noexcept
+    : db_(other.db_), directory_(std::move(other.directory_)) {
   other.db_ = nullptr;
 }
 
@@ -218,6 +221,35 @@ void CampaignDb::exec(const char* sql) {
     sqlite3_free(message);
     throw DbError(std::string("SQL error: ") + text, sqlite3_extended_errcode(db_));
   }
+}
+
+std::string CampaignDb::stored_run_dir(const std::filesystem::path& run_dir) const {
+  const std::filesystem::path dir = std::filesystem::absolute(run_dir).lexically_normal();
+  const std::filesystem::path inside = dir.lexically_relative(directory_);
+  if (inside.empty() || *inside.begin() == "..") return dir.string();
+  return inside.string();
+}
+
+void CampaignDb::relativise_run_dirs() {
+  std::vector<std::pair<std::string, std::string>> moved;  // hash, stored run dir
+  {
+    Statement s(db_, "SELECT hash, run_dir FROM jobs WHERE run_dir LIKE '/%'");
+    while (s.step()) {
+      std::string stored = stored_run_dir(s.column_text(1));
+      if (stored != s.column_text(1)) moved.emplace_back(s.column_text(0), std::move(stored));
+    }
+  }
+  Statement u(db_, "UPDATE jobs SET run_dir = ? WHERE hash = ?");
+  for (const auto& [hash, stored] : moved) {
+    u.bind(1, stored).bind(2, hash);
+    u.run();
+  }
+}
+
+std::filesystem::path resolve_run_dir(const std::string& db_path, const std::string& stored) {
+  const std::filesystem::path p(stored);
+  if (p.is_absolute()) return p;
+  return (std::filesystem::absolute(db_path).parent_path() / p).lexically_normal();
 }
 
 void CampaignDb::init_schema() {

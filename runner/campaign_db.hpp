@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -16,7 +17,7 @@ namespace gransweep::runner {
 
 struct Sweep;
 
-constexpr int kSchemaVersion = 5;
+constexpr int kSchemaVersion = 6;
 
 // The code version compiled into this binary (git describe at configure time).
 const char* code_version();
@@ -75,6 +76,11 @@ class CampaignDb {
   sqlite3* handle() const { return db_; }
   void exec(const char* sql);  // one or more statements, no results
 
+  // jobs.run_dir as stored: relative to the database's directory when the run directory
+  // lies inside it (so a database moved or copied with its runs keeps working), else
+  // absolute. Readers resolve it with resolve_run_dir.
+  std::string stored_run_dir(const std::filesystem::path& run_dir) const;
+
   // Stores the campaign and its jobs in one transaction (see dem-sweep submit).
   SubmitCounts submit(const Sweep& sweep, bool rerun_stale);
 
@@ -83,10 +89,16 @@ class CampaignDb {
  private:
   explicit CampaignDb(sqlite3* db) : db_(db) {}
   void init_schema();
+  // Schema 6: absolute run dirs inside the database's directory become relative.
+  void relativise_run_dirs();
   // Appends (and fills) the results columns a statistic new to the summary schema adds.
   void add_new_result_columns();
   sqlite3* db_ = nullptr;
+  std::filesystem::path directory_;  // absolute, normal: where the database file is
 };
+
+// A stored jobs.run_dir as a path: relative ones are taken from the database's directory.
+std::filesystem::path resolve_run_dir(const std::string& db_path, const std::string& stored);
 
 // BEGIN IMMEDIATE ... COMMIT, rolled back unless commit() is reached: every write to the
 // campaign database is one short transaction of this kind.

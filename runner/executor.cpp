@@ -202,11 +202,16 @@ class Runner {
     };
     std::vector<Orphan> orphans;
     {
+      // A worker runs in runs_root_/<hash> (its command line says so), whatever the
+      // stored run_dir: a moved database stores it relative.
       Statement s(db_.handle(),
-                  "SELECT pid, run_dir FROM jobs WHERE state IN ('running', 'cancelled') AND "
+                  "SELECT pid, hash FROM jobs WHERE state IN ('running', 'cancelled') AND "
                   "pid IS NOT NULL AND run_dir IS NOT NULL AND host = ?");
       s.bind(1, host_);
-      while (s.step()) orphans.push_back({static_cast<long>(s.column_int(0)), s.column_text(1)});
+      while (s.step()) {
+        orphans.push_back(
+            {static_cast<long>(s.column_int(0)), (runs_root_ / s.column_text(1)).string()});
+      }
     }
     for (const Orphan& w : orphans) {
       if (w.pid <= 0 || w.pid == ::getpid() || !is_worker_of(w.pid, w.run_dir)) continue;

@@ -60,7 +60,7 @@ std::vector<ClaimedJob> claim_jobs(CampaignDb& db, long long campaign, long long
               "slurm_job = NULL, host = ?, started = strftime('%Y-%m-%dT%H:%M:%SZ', 'now'), "
               "finished = NULL, run_dir = ? WHERE hash = ?");
   for (const ClaimedJob& c : claimed) {
-    u.bind(1, host).bind(2, (runs_root / c.hash).string()).bind(3, c.hash);
+    u.bind(1, host).bind(2, db.stored_run_dir(runs_root / c.hash)).bind(3, c.hash);
     u.run();
   }
   t.commit();

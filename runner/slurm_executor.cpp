@@ -154,13 +154,13 @@ class SlurmRunner {
 
   std::vector<Running> running_jobs(const std::string& slurm_like) {
     std::vector<Running> out;
-    Statement s(db_.handle(),
-                in_scope("SELECT hash, scene_json, slurm_job, run_dir FROM jobs WHERE state = "
-                         "'running' AND slurm_job LIKE ?2 ESCAPE '\\' AND ")
-                    .c_str());
+    Statement s(db_.handle(), in_scope("SELECT hash, scene_json, slurm_job FROM jobs WHERE state = "
+                                       "'running' AND slurm_job LIKE ?2 ESCAPE '\\' AND ")
+                                  .c_str());
     s.bind(1, o_.campaign).bind(2, slurm_like);
-    while (s.step()) {
-      out.push_back({s.column_text(0), s.column_text(1), s.column_text(2), s.column_text(3)});
+    while (s.step()) {  // a task runs in runs_root_/<hash>, whatever the stored run_dir
+      out.push_back(
+          {s.column_text(0), s.column_text(1), s.column_text(2), runs_root_ / s.column_text(0)});
     }
     return out;
   }

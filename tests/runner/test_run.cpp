@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "campaign_db.hpp"
 #include "gransweep/exit_codes.hpp"
 #include "runner_test_support.hpp"
 
@@ -178,7 +179,8 @@ TEST(DemSweepRun, FreeCampaignWithTwoWorkers) {
             6);
   for (const auto& row : d.rows("SELECT hash, run_dir FROM jobs")) {
     const std::string hash = row[0];
-    EXPECT_EQ(fs::path(row[1]), fs::absolute(runs_dir(db) / hash).lexically_normal());
+    // Stored relative to the database's directory (a moved database keeps working).
+    EXPECT_EQ(fs::path(row[1]), fs::path(db.filename().string() + ".runs") / hash);
     const std::string text = read_file(runs_dir(db) / hash / "summary.json");
     const json s = json::parse(text);
     const std::string where = " FROM results WHERE job_hash = '" + hash + "'";
@@ -766,4 +768,62 @@ TEST(DemSweepRun, SummaryThatBreaksTheSummarySchemaIsNotIngested) {
   EXPECT_NE(error.find("does not hold to summary.schema.json: /particles"), std::string::npos)
       << error;
   EXPECT_EQ(d.scalar("SELECT count(*) FROM results"), 0);
+}
+
+// A database moved, or copied, together with its runs dir keeps working: run dirs are
+// stored relative to the database's directory, the runner reruns nothing, a new job
+// runs beside the copy, and a schema-5 file's absolute run dirs become relative.
+TEST(DemSweepRun, DatabaseMovedOrCopiedWithItsRunsKeepsWorking) {
+  ScratchDir dir;
+  fs::create_directories(dir / "a");
+  const fs::path db = dir / "a" / "c.db";
+  submit(write_spec(dir, "free2", free_base(), {{"/contact/mu_p", {0.1, 0.2}}}), db, dir);
+  auto r = dem_sweep("run --db " + quoted(db.string()) + " --quiet", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  // Moved: the files are found under the new place, and a second run does nothing.
+  fs::rename(dir / "a", dir / "b");
+  const fs::path moved = dir / "b" / "c.db";
+  {
+    Db d(moved);
+    for (const auto& row : d.rows("SELECT hash, run_dir FROM jobs")) {
+      const fs::path stored(row[1]);
+      ASSERT_TRUE(stored.is_relative()) << row[1];
+      EXPECT_TRUE(fs::exists(moved.parent_path() / stored / "summary.json")) << row[1];
+    }
+  }
+  r = dem_sweep("run --db " + quoted(moved.string()) + " --quiet", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  Db d(moved);
+  EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE state = 'done' AND attempts = 1"), 2);
+
+  // Copied, then extended: the new job's run dir lies beside the copy; the original is
+  // untouched.
+  fs::copy(dir / "b", dir / "copy", fs::copy_options::recursive);
+  const fs::path copy = dir / "copy" / "c.db";
+  submit(write_spec(dir, "free3", free_base(), {{"/contact/mu_p", {0.1, 0.2, 0.3}}}), copy, dir);
+  r = dem_sweep("run --db " + quoted(copy.string()) + " --quiet", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  Db c(copy);
+  EXPECT_EQ(c.scalar("SELECT count(*) FROM jobs WHERE state = 'done' AND attempts = 1"), 3);
+  EXPECT_EQ(c.scalar("SELECT count(*) FROM jobs WHERE run_dir LIKE 'c.db.runs/%'"), 3);
+  EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs"), 2);
+  std::size_t runs_in_original = 0;
+  for (const auto& e : fs::directory_iterator(dir / "b" / "c.db.runs")) {
+    runs_in_original += e.is_directory() ? 1 : 0;
+  }
+  EXPECT_EQ(runs_in_original, 2u);
+
+  // Schema 5 stored absolute run dirs: the first writer makes those inside the
+  // database's directory relative, and leaves one outside it as it is.
+  d.rows("UPDATE jobs SET run_dir = '" + (dir / "b").string() + "/' || run_dir");
+  d.rows(
+      "UPDATE jobs SET run_dir = '/elsewhere/runs/' || hash WHERE rowid = "
+      "(SELECT min(rowid) FROM jobs)");
+  d.rows("PRAGMA user_version = 5");
+  r = dem_sweep("run --db " + quoted(moved.string()) + " --quiet", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(d.scalar("PRAGMA user_version"), gransweep::runner::kSchemaVersion);
+  EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE run_dir = 'c.db.runs/' || hash"), 1);
+  EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE run_dir = '/elsewhere/runs/' || hash"), 1);
 }
