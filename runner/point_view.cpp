@@ -42,10 +42,16 @@ std::string results_by_point_select(sqlite3* db) {
       "totals AS (SELECT campaign_id, point, count(*) AS n, sum(core_seconds) AS core_seconds";
   std::string spread = "spread AS (SELECT t.campaign_id AS campaign_id, t.point AS point";
   std::string select = "SELECT t.campaign_id AS \"campaign_id\", t.point AS \"point\"";
+  // A parameter's value at a point: the swept one, or for a campaign that does not sweep
+  // it the runs' scene value (the same in every run of the point, whose scenes differ in
+  // the seed only).
+  std::size_t k = 0;
   for (const ParamColumn& p : param_columns(db)) {
     if (p.pointer == kSeedPointer) continue;
-    select += ",\n  json_extract(t.point, " + sql_literal("$.\"" + p.pointer + "\"") + ") AS " +
-              id(p.column);
+    const std::string value = id("param_" + std::to_string(k++));
+    runs += ", " + param_expression(p.pointer) + " AS " + value;
+    totals += ", min(" + value + ") AS " + value;
+    select += ",\n  t." + value + " AS " + id(p.column);
   }
   select += ",\n  t.n AS \"n\", t.core_seconds AS \"core_seconds\"";
   for (const std::string& x : stats) {

@@ -59,17 +59,15 @@ std::string scene_path(const std::string& pointer) {
   return path;
 }
 
-// A parameter's value in a row: the campaign's swept value or, for a campaign that does
-// not sweep it, the job's own scene value (its resolved scene has every default), so no
-// row shows NULL for a value its run had.
+}  // namespace
+
+// The resolved scene has every default, so no row shows NULL for a value its run had.
 std::string param_expression(const std::string& pointer) {
   const std::string path = scene_path(pointer);
   if (path.empty()) return swept_value(pointer);
   return "coalesce(" + swept_value(pointer) + ", json_extract(j.scene_json, " + sql_literal(path) +
          "))";
 }
-
-}  // namespace
 
 std::string sql_identifier(const std::string& name) {
   std::string out = "\"";

@@ -26,6 +26,10 @@ struct ParamColumn {
 // pointer itself (it starts with '/', so it cannot clash).
 std::vector<ParamColumn> param_columns(sqlite3* db);
 
+// A parameter's value in a row of campaign_jobs c joined to jobs j: the campaign's swept
+// value or, for a campaign that does not sweep it, the job's own scene value.
+std::string param_expression(const std::string& pointer);
+
 // The results columns of the view: every column of the results table but job_hash and
 // summary_json, in table order.
 std::vector<std::string> results_columns(sqlite3* db);
