@@ -91,11 +91,23 @@ endif()
 add_subdirectory(schemas)
 add_subdirectory(core)
 add_subdirectory(runner)
+add_subdirectory(python)
 if(GRANSWEEP_FUZZ)
   add_subdirectory(fuzz)
 else()  # the fuzz build skips the benchmarks (Google Benchmark is not instrumented)
   add_subdirectory(bench)
 endif()
+
+# cmake --install build --prefix P (README, "Install"): the programs into P/bin, the
+# schemas and the example scenes and sweeps into P/share/gransweep, the Python package
+# into P/lib/python3/dist-packages (python/CMakeLists.txt).
+install(TARGETS dem-run dem-sweep RUNTIME DESTINATION bin)
+if(TARGET dem-bench)
+  install(TARGETS dem-bench RUNTIME DESTINATION bin)
+endif()
+install(FILES schemas/scene.schema.json schemas/summary.schema.json runner/sweep.schema.json
+        DESTINATION share/gransweep/schemas)
+install(DIRECTORY sweeps/ DESTINATION share/gransweep/sweeps)
 
 if(GRANSWEEP_BUILD_TESTS)
   enable_testing()
@@ -124,4 +136,5 @@ if(GRANSWEEP_BUILD_TESTS)
   add_subdirectory(tests/chaos)
   add_subdirectory(tests/slurm)
   add_subdirectory(tests/crosscode)
+  add_subdirectory(tests/python)
 endif()

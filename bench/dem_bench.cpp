@@ -12,6 +12,8 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -95,12 +97,38 @@ nlohmann::json phases_json(const StepPhaseTimes& p, double steps) {
       {"ledger_ms_per_step", p.ledger * ms},       {"thread_idle_ms_per_step", p.thread_idle * ms}};
 }
 
+// The default scene and specimen cache: those of the build tree, or for an installed
+// dem-bench (P/bin, with the scenes in P/share/gransweep) the installed scene and a
+// per-user cache, so an install works without its source and build trees.
+struct Defaults {
+  std::string scene_file = GRANSWEEP_SOURCE_DIR "/sweeps/scenes/paper-base.json";
+  std::string cache_dir = GRANSWEEP_BINARY_DIR "/bench-cache";
+};
+
+Defaults defaults() {
+  Defaults d;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path installed =
+      exe.parent_path() / ".." / "share" / "gransweep" / "sweeps" / "scenes" / "paper-base.json";
+  if (ec || !std::filesystem::exists(installed, ec)) return d;
+  d.scene_file = installed.lexically_normal().string();
+  const char* xdg = std::getenv("XDG_CACHE_HOME");
+  const char* home = std::getenv("HOME");
+  const std::filesystem::path cache = xdg && *xdg     ? std::filesystem::path(xdg)
+                                      : home && *home ? std::filesystem::path(home) / ".cache"
+                                                      : std::filesystem::temp_directory_path();
+  d.cache_dir = (cache / "gransweep" / "bench-cache").string();
+  return d;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"dem-bench: particle-steps per second of a sheared specimen"};
-  std::string scene_file = GRANSWEEP_SOURCE_DIR "/sweeps/scenes/paper-base.json";
-  std::string cache_dir = GRANSWEEP_BINARY_DIR "/bench-cache";
+  const Defaults found = defaults();
+  std::string scene_file = found.scene_file;
+  std::string cache_dir = found.cache_dir;
   int threads = 1, repeats = 3;
   std::uint64_t steps = 1000, warmup = 100;
   bool effects = false, phases = false;

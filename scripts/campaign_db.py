@@ -1,27 +1,17 @@
-"""Reading a dem-sweep campaign database from Python: shared by scripts/plot-paper and
-scripts/report-accuracy (the runner may be writing the database meanwhile, so it is
-opened read-only)."""
+"""How the scripts read campaign databases: through the Python package gransweep of the
+build tree ($GRANSWEEP_BUILD/python, default build/python), the one reader for scripts
+and users (python/gransweep). The runner may be writing a database meanwhile, so it is
+opened read-only."""
 import os
-import sqlite3
+import sys
 
-_MISSING = object()
-
-
-def open_readonly(path, timeout=5.0):
-    """A read-only connection whose rows are sqlite3.Row (by column name)."""
-    con = sqlite3.connect(f"file:{os.path.abspath(path)}?mode=ro", uri=True, timeout=timeout)
-    con.row_factory = sqlite3.Row
-    return con
-
-
-def pointer_get(doc, pointer, default=_MISSING):
-    """The value at a JSON pointer (RFC 6901, as in sweep specs) in a scene; default when a
-    key is absent, or KeyError if no default is given."""
-    for part in pointer.lstrip("/").split("/"):
-        part = part.replace("~1", "/").replace("~0", "~")
-        if not isinstance(doc, dict) or part not in doc:
-            if default is _MISSING:
-                raise KeyError(pointer)
-            return default
-        doc = doc[part]
-    return doc
+_BUILD = os.environ.get("GRANSWEEP_BUILD",
+                        os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "build"))
+sys.path.insert(0, os.path.join(os.path.abspath(_BUILD), "python"))
+try:
+    from gransweep.database import resolve_run_dir  # noqa: E402,F401
+    from gransweep.scene import pointer_get  # noqa: E402,F401
+    from gransweep.sqlite import open_readonly  # noqa: E402,F401
+except ImportError as e:
+    sys.exit(f"{os.path.basename(sys.argv[0])}: the Python package gransweep is not in "
+             f"{_BUILD}/python ({e}): build first (scripts/build), or set GRANSWEEP_BUILD")

@@ -15,8 +15,10 @@ constexpr int kNumericalFailure = 3;  // dem-run: the run went unstable (step, p
 // status lists them, dem-sweep retry queues them again), so scripts and CI can tell.
 constexpr int kJobsFailed = 4;
 // dem-sweep run: the database's file system is full; EX_TEMPFAIL, a failure that goes away
-// once space is freed (the jobs are pending again).
-constexpr int kDiskFull = EX_TEMPFAIL;
+// once space is freed (the jobs are pending again). A literal, as every code here, so the
+// Python package reads it off this file (python/CMakeLists.txt).
+constexpr int kDiskFull = 75;
+static_assert(kDiskFull == EX_TEMPFAIL);
 constexpr int kStoppedBySignal = 130;  // dem-sweep run: SIGINT or SIGTERM
 
 // A worker's failure that would recur on a retry.

@@ -1,5 +1,7 @@
 // The files of a run directory, named once: dem-run writes them and dem-sweep reads them
-// (the run directory is where the kernel and the runner meet; README, "Run directory").
+// (the run directory is where the kernel and the runner meet; README, "Run directory"),
+// and the Python package reads them off this file (python/CMakeLists.txt): keep each name
+// a string literal on one line.
 #pragma once
 
 #include <cstddef>
@@ -16,10 +18,12 @@ inline constexpr const char* kSnapshots = "snapshots.xmf";   // the snapshots' c
 inline constexpr const char* kWorkerLog = "worker.log";      // dem-sweep: the worker's output
 
 // snapshot_000.h5, snapshot_001.h5, ...: snapshot k (three digits at least).
+inline constexpr const char* kSnapshotPrefix = "snapshot_";
+inline constexpr const char* kSnapshotSuffix = ".h5";
 inline std::string snapshot(std::size_t k) {
   std::string digits = std::to_string(k);
   if (digits.size() < 3) digits.insert(0, 3 - digits.size(), '0');
-  return "snapshot_" + digits + ".h5";
+  return kSnapshotPrefix + digits + kSnapshotSuffix;
 }
 
 // dir/name, as dem-run spells paths.
