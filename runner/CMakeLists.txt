@@ -48,7 +48,7 @@ target_sources(dem-sweep PRIVATE query_command.cpp)
 #The local executor(dem - sweep run, retry, cancel) : runner lock, worker pool, ingest.
 target_sources(gransweep_runner PRIVATE runner_lock.cpp ingest.cpp run_dir.cpp run_dir_file.cpp
                                         disk_reserve.cpp job_queue.cpp
-                                        command.cpp worker_command.cpp worker_process.cpp run_display.cpp
+                                        command.cpp worker_command.cpp worker_process.cpp run_display.cpp core_count.cpp
                                         executor.cpp
                                         slurm_executor.cpp)
 target_sources(dem-sweep PRIVATE executor_command.cpp)

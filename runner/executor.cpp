@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "campaign_db.hpp"
+#include "core_count.hpp"
 #include "disk_reserve.hpp"
 #include "gransweep/exit_codes.hpp"
 #include "gransweep/message_text.hpp"
@@ -68,11 +69,6 @@ std::string host_name() {
   return buf;
 }
 
-int core_count() {
-  const long n = ::sysconf(_SC_NPROCESSORS_ONLN);
-  return n > 0 ? static_cast<int>(n) : 1;
-}
-
 struct Worker {
   std::string hash;
   std::string scene_json;
@@ -86,8 +82,11 @@ class Runner {
  public:
   Runner(const RunOptions& o, std::string dem_run, CampaignDb& db, DiskReserve& reserve)
       : o_(o), dem_run_(std::move(dem_run)), db_(db), reserve_(reserve), host_(host_name()) {
-    workers_ = o.workers > 0 ? o.workers : core_count();
-    threads_ = std::max(1, core_count() / workers_);
+    // The cores this runner may use (taskset, cgroup quota), shared out: a given
+    // --threads sets how many workers fit, given --workers how many threads each gets.
+    cores_ = usable_cores();
+    workers_ = o.workers > 0 ? o.workers : std::max(1, cores_ / std::max(1, o.threads));
+    threads_ = o.threads > 0 ? o.threads : std::max(1, cores_ / workers_);
     runs_root_ = fs::absolute(fs::path(o.db_path + ".runs")).lexically_normal();
   }
 
@@ -103,6 +102,12 @@ class Runner {
 
  private:
   int run_jobs() {
+    if (!o_.quiet) {
+      std::cerr << "dem-sweep: " << workers_ << (workers_ == 1 ? " worker" : " workers") << " x "
+                << threads_ << (threads_ == 1 ? " thread" : " threads") << " (" << cores_
+                << (cores_ == 1 ? " usable core" : " usable cores")
+                << ": the affinity mask and cgroup quota)\n";
+    }
     recover();
     grow_precision_points(db_, o_.campaign);  // what a killed runner may not have added
     auto next_claim = Clock::now();
@@ -446,7 +451,7 @@ class Runner {
   DiskReserve& reserve_;
   std::string host_;
   std::size_t claimed_ = 0;  // by the latest claim
-  int workers_ = 1, threads_ = 1;
+  int cores_ = 1, workers_ = 1, threads_ = 1;
   fs::path runs_root_;
   std::map<pid_t, Worker> live_;
   ProgressDisplay display_{o_.quiet, "running"};

@@ -33,7 +33,8 @@ constexpr int kMaxAttempts = 3;
 struct RunOptions {
   std::string db_path;
   long long campaign = 0;  // 0: every campaign of the database
-  int workers = 0;         // 0: the number of cores
+  int workers = 0;         // 0: the usable cores (usable_cores) / threads
+  int threads = 0;         // OpenMP threads per worker; 0: the usable cores / workers
   bool follow = false;     // stay up, polling for new pending jobs, until SIGINT/SIGTERM
   bool quiet = false;      // no progress line
   std::string dem_run;     // empty: find_dem_run("")

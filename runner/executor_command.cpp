@@ -45,8 +45,14 @@ void add_run_commands(CLI::App& app) {
   run->add_option("--db", opts->db_path, "campaign database")->required();
   run->add_option("--campaign", opts->campaign, "only this campaign's jobs (default: all)")
       ->check(CLI::PositiveNumber);
-  run->add_option("--workers", opts->workers, "parallel workers (default: the number of cores)")
+  run->add_option("--workers", opts->workers,
+                  "parallel workers (default: the usable cores, as taskset and cgroup quotas "
+                  "allow, divided by --threads)")
       ->check(CLI::Range(1, 4096));
+  run->add_option("--threads", opts->threads,
+                  "OpenMP threads per worker (default: the usable cores divided by the "
+                  "workers; slurm: the tasks' --cpus-per-task, default 1)")
+      ->check(CLI::Range(1, 1024));
   run->add_option("--executor", *executor,
                   "where workers run: local (this machine) or slurm (job arrays)")
       ->check(CLI::IsMember({"local", "slurm"}));

@@ -319,7 +319,7 @@ class SlurmRunner {
           "--array=0-" + std::to_string(tasks.size() - 1) +
               (s_.throttle > 0 ? "%" + std::to_string(s_.throttle) : ""),
           "--output=" + (slurm_dir_ / "%A_%a.out").string(),
-          "--cpus-per-task=1",
+          "--cpus-per-task=" + std::to_string(std::max(1, o_.threads)),
       };
       if (!s_.partition.empty()) argv.push_back("--partition=" + s_.partition);
       argv.insert(argv.end(), s_.sbatch_opts.begin(), s_.sbatch_opts.end());

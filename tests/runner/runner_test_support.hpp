@@ -59,11 +59,13 @@ struct RunResult {
   std::string out, err;
 };
 
-// Runs dem-sweep with the given (already quoted) arguments.
-inline RunResult dem_sweep(const std::string& args, const fs::path& scratch) {
+// Runs dem-sweep with the given (already quoted) arguments, under `wrapper` (a command
+// prefix such as "taskset -c 0") when one is given.
+inline RunResult dem_sweep(const std::string& args, const fs::path& scratch,
+                           const std::string& wrapper = "") {
   const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
-  const std::string command = std::string(DEM_SWEEP_PATH) + " " + args + " >" +
-                              quoted(out.string()) + " 2>" + quoted(err.string());
+  const std::string command = (wrapper.empty() ? "" : wrapper + " ") + DEM_SWEEP_PATH + " " + args +
+                              " >" + quoted(out.string()) + " 2>" + quoted(err.string());
   const int status = std::system(command.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

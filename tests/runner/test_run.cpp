@@ -827,3 +827,27 @@ TEST(DemSweepRun, DatabaseMovedOrCopiedWithItsRunsKeepsWorking) {
   EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE run_dir = 'c.db.runs/' || hash"), 1);
   EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE run_dir = '/elsewhere/runs/' || hash"), 1);
 }
+
+// The runner shares out the cores it may use: under `taskset -c 0` one worker of one
+// thread (not the machine's two), and --threads sets each worker's OpenMP threads.
+TEST(DemSweepRun, WorkersAndThreadsFollowTheAffinityMaskAndTheThreadsOption) {
+  ScratchDir dir;
+  const fs::path db = dir / "c.db";
+  submit(write_spec(dir, "free2", free_base(), {{"/contact/mu_p", {0.1, 0.2}}}), db, dir);
+  auto r = dem_sweep("run --db " + quoted(db.string()), dir.path(), "taskset -c 0");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  Db d(db);
+  for (const auto& row : d.rows("SELECT hash FROM jobs")) {
+    const std::string log = read_file(runs_dir(db) / row[0] / "worker.log");
+    EXPECT_NE(log.find("--threads 1 ==="), std::string::npos) << log;
+    EXPECT_EQ(json::parse(read_file(runs_dir(db) / row[0] / "summary.json"))["threads"], 1);
+  }
+  EXPECT_NE(r.err.find("1 worker"), std::string::npos) << r.err;
+
+  submit(write_spec(dir, "free1", free_base(), {{"/contact/mu_p", {0.3}}}), db, dir);
+  r = dem_sweep("run --db " + quoted(db.string()) + " --threads 2 --quiet", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string job =
+      d.text("SELECT job_hash FROM results_by_params WHERE \"contact.mu_p\" = 0.3 LIMIT 1");
+  EXPECT_EQ(json::parse(read_file(runs_dir(db) / job / "summary.json"))["threads"], 2);
+}
