@@ -172,11 +172,18 @@ class ShearDriver {
     if (std::fmod(d_.step, 100.0) == 1.0)
       d_.platen_contacts = static_cast<double>(sys_.group_contact_count(Group::kTopPlaten));
     if (d_.travelled >= next_boundary() * (1 - 1e-12) || d_.step >= total_steps_) record_sample();
+    write_due_snapshots();
+    return true;
+  }
+
+  // Every snapshot whose strain has been reached and that is not written yet. Called
+  // before the first step too, so a snapshot at strain 0 shows the sheared specimen
+  // at step 0.
+  void write_due_snapshots() {
     const auto& snaps = scene_.output.snapshots_at_strain;
     while (d_.snapshot < snaps.size() &&
            d_.travelled >= snaps[static_cast<std::size_t>(d_.snapshot)] * d_.h0 * (1 - 1e-12))
       write_snapshot();
-    return true;
   }
 
   void write_snapshot_collection() const {
@@ -362,6 +369,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
   const std::uint64_t every_steps = scene.output.checkpoint_every_steps;
   const double every_seconds = 60.0 * scene.output.checkpoint_every_minutes;
   const double report_every = std::max(1.0, std::floor(drv.total_steps() / 200));
+  drv.write_due_snapshots();
   while (drv.advance()) {
     const double step = drv.driver().step;
     const bool by_steps =
