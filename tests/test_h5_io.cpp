@@ -309,9 +309,12 @@ TEST_F(H5IoTest, SeriesIsReadableByH5dump) {
 
 TEST_F(H5IoTest, SnapshotHasH5AndXdmfSidecar) {
   Snapshot s;
-  s.strain = 0.05;
+  s.strain = -0.05;  // cyclic, on the way back: the time axis is the strain travelled
+  s.travelled_strain = 0.25;
   s.time = 1.5e-3;
   s.step = 42;
+  s.box.size = {2e-3, 3e-3, 1e-3};
+  s.box.periodic = {true, false, true};
   for (int i = 0; i < 3; ++i) {
     s.x.push_back({0.001 * i, 0.002, 0.003});
     s.v.push_back({0.1, -0.1 * i, 0});
@@ -338,17 +341,40 @@ TEST_F(H5IoTest, SnapshotHasH5AndXdmfSidecar) {
   EXPECT_EQ(text.find(dir_.string()), std::string::npos) << "the .h5 must be referred to by name";
   EXPECT_NE(text.find("NumberOfElements=\"3\""), std::string::npos) << text;
   EXPECT_NE(text.find("AttributeType=\"Tensor\""), std::string::npos) << text;
+  // meshio.read takes a single grid with no <Time> or <Information>; the values are in
+  // the .h5 root attributes, and repeated in a comment for a reader of the text.
+  EXPECT_EQ(text.find("<Time"), std::string::npos) << text;
+  EXPECT_EQ(text.find("<Information"), std::string::npos) << text;
+  EXPECT_NE(text.find("box_size_m 0.002 0.0030000000000000001 0.001; periodic 1 0 1;"),
+            std::string::npos)
+      << text;
+  for (const char* attr :
+       {"strain", "travelled_strain", "time", "step", "box_size_m", "periodic"}) {
+    EXPECT_NE(out.find("ATTRIBUTE \"" + std::string(attr) + "\""), std::string::npos) << attr;
+  }
 
-  // A temporal collection of two snapshots.
+  // A temporal collection of two snapshots, timed by the strain each .h5 records.
+  s.travelled_strain = 0.5;
   s.time = 3e-3;
   write_snapshot(path("snap_0002.h5"), s);
   const std::string coll = path("snapshots.xmf");
-  write_snapshot_collection(coll, {{1.5e-3, h5}, {3e-3, path("snap_0002.xmf")}});
+  write_snapshot_collection(coll, {h5, path("snap_0002.xmf")});
   const std::string ctext = read_text(coll);
   EXPECT_NE(ctext.find("CollectionType=\"Temporal\""), std::string::npos) << ctext;
   EXPECT_NE(ctext.find(">snap_0001.h5:/positions<"), std::string::npos) << ctext;
   EXPECT_NE(ctext.find(">snap_0002.h5:/positions<"), std::string::npos) << ctext;
-  EXPECT_NE(ctext.find("<Time Value=\"0.0030000000000000001\"/>"), std::string::npos) << ctext;
+  const auto first = ctext.find("<Time Value=\"0.25\"/>"),
+             second = ctext.find("<Time Value=\"0.5\"/>");
+  ASSERT_NE(second, std::string::npos) << ctext;
+  EXPECT_LT(first, second) << ctext;
+  EXPECT_NE(ctext.find("<Information Name=\"time\" Value=\"0.0030000000000000001\"/>"),
+            std::string::npos)
+      << ctext;
+  EXPECT_NE(ctext.find("<Information Name=\"strain\" Value=\"-0.050000000000000003\"/>"),
+            std::string::npos)
+      << ctext;
+  EXPECT_NE(ctext.find("<Information Name=\"periodic\" Value=\"1 0 1\"/>"), std::string::npos)
+      << ctext;
 }
 
 // A specimen file from elsewhere cannot make the reader allocate without bound: the

@@ -187,11 +187,11 @@ class ShearDriver {
   }
 
   void write_snapshot_collection() const {
-    std::vector<std::pair<double, std::string>> entries;
+    std::vector<std::string> files;
     for (std::size_t k = 0; k < static_cast<std::size_t>(d_.snapshot); ++k)
-      entries.emplace_back(scene_.output.snapshots_at_strain[k], dir_ + "/" + snapshot_name(k));
-    if (!entries.empty())
-      gransweep::write_snapshot_collection(run_dir::in(dir_, run_dir::kSnapshots), entries);
+      files.push_back(dir_ + "/" + snapshot_name(k));
+    if (!files.empty())
+      gransweep::write_snapshot_collection(run_dir::in(dir_, run_dir::kSnapshots), files);
   }
 
   double height() const { return d_.h0 + d_.y_disp; }
@@ -264,8 +264,10 @@ class ShearDriver {
     const Particles& P = sys_.particles();
     Snapshot snap;
     snap.strain = d_.u / d_.h0;
+    snap.travelled_strain = d_.travelled / d_.h0;
     snap.time = d_.step * dt_;
     snap.step = static_cast<std::uint64_t>(d_.step);
+    snap.box = sys_.box();
     snap.x = P.x;
     snap.v = P.v;
     snap.w = P.w;
