@@ -377,6 +377,30 @@ TEST_F(H5IoTest, SnapshotHasH5AndXdmfSidecar) {
       << ctext;
 }
 
+// A run begun by an earlier binary and resumed by this one has snapshots without
+// travelled_strain and the box: the collection still comes out, timed by |strain|.
+TEST_F(H5IoTest, CollectionTakesSnapshotsOfTheEarlierFormat) {
+  Snapshot s;
+  s.strain = s.travelled_strain = 0.125;
+  s.x = {{0, 0, 0}};
+  s.v = s.w = s.x;
+  s.r = {1e-4};
+  s.group = {0};
+  s.stress = {{}};
+  s.sigma_max = {0};
+  const std::string h5 = path("old.h5");
+  write_snapshot(h5, s);
+  {
+    H5::H5File f(h5, H5F_ACC_RDWR);
+    H5::Group root = f.openGroup("/");
+    for (const char* name : {"travelled_strain", "box_size_m", "periodic"}) root.removeAttr(name);
+  }
+  write_snapshot_collection(path("collection.xmf"), {h5});
+  const std::string text = read_text(path("collection.xmf"));
+  EXPECT_NE(text.find("<Time Value=\"0.125\"/>"), std::string::npos) << text;
+  EXPECT_EQ(text.find("box_size_m"), std::string::npos) << text;
+}
+
 // A specimen file from elsewhere cannot make the reader allocate without bound: the
 // particle and contact counts are checked from the dataset extents before any read.
 // (The datasets are chunked and never written, so the files stay tiny.)

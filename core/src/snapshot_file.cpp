@@ -3,6 +3,7 @@
 #include "gransweep/snapshot_file.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -56,6 +57,7 @@ struct GridInfo {
   double strain = 0, travelled_strain = 0, time = 0;
   std::uint64_t step = 0;
   Box box;
+  bool has_box = true;  // false for a snapshot of an earlier format (below)
 };
 
 // The root attributes' names, as the .h5, the collection's <Information> and the single
@@ -70,13 +72,16 @@ constexpr const char* kPeriodic = "periodic";
 // The root attributes as (name, exact text), in the order they are documented.
 std::vector<std::pair<const char*, std::string>> attribute_texts(const GridInfo& g) {
   const auto flag = [&](int k) { return std::string(g.box.periodic[k] ? "1" : "0"); };
-  return {
+  std::vector<std::pair<const char*, std::string>> out = {
       {kTravelledStrain, exact(g.travelled_strain)},
       {kStrain, exact(g.strain)},
       {kTime, exact(g.time)},
-      {kStep, std::to_string(g.step)},
-      {kBoxSize, exact(g.box.size[0]) + " " + exact(g.box.size[1]) + " " + exact(g.box.size[2])},
-      {kPeriodic, flag(0) + " " + flag(1) + " " + flag(2)}};
+      {kStep, std::to_string(g.step)}};
+  if (!g.has_box) return out;
+  out.emplace_back(kBoxSize,
+                   exact(g.box.size[0]) + " " + exact(g.box.size[1]) + " " + exact(g.box.size[2]));
+  out.emplace_back(kPeriodic, flag(0) + " " + flag(1) + " " + flag(2));
+  return out;
 }
 
 // The root attributes as <Information> elements. Inside a temporal collection only:
@@ -150,9 +155,17 @@ GridInfo read_grid_info(const std::string& h5) {
     GridInfo g;
     g.n = dataset_rows(root, "positions");
     read_attr(root, kStrain, &g.strain);
-    read_attr(root, kTravelledStrain, &g.travelled_strain);
     read_attr(root, kTime, &g.time);
     read_attr(root, kStep, &g.step);
+    // A run begun by a binary before travelled_strain and the box were recorded, and
+    // resumed by this one, has such snapshots: |strain| is their strain travelled (exact
+    // for monotonic shear), and they carry no box. Anything else missing is an error.
+    if (!root.attrExists(kTravelledStrain)) {
+      g.travelled_strain = std::abs(g.strain);
+      g.has_box = false;
+      return g;
+    }
+    read_attr(root, kTravelledStrain, &g.travelled_strain);
     read_attr(root, kBoxSize, g.box.size.data(), 3);
     std::array<std::uint8_t, 3> periodic{};
     read_attr(root, kPeriodic, periodic.data(), 3);
