@@ -51,6 +51,7 @@ add_library(gransweep_core
   src/parallel.cpp
   src/summary.cpp
   src/free_run.cpp
+  src/progress_display.cpp
   src/h5_helpers.cpp
   src/state_file.cpp
   src/series_file.cpp

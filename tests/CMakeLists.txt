@@ -17,6 +17,8 @@ add_executable(gransweep_tests
   test_determinism.cpp
   test_stable_dt.cpp
   test_dem_run_cli.cpp
+  test_progress_display.cpp
+  test_dem_run_progress.cpp
   test_h5_io.cpp
   test_shear.cpp
   test_resume.cpp

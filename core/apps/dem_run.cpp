@@ -2,6 +2,8 @@
 //   dem-run SCENE.json --out DIR [--threads N] [--quiet]
 //   dem-run --resume DIR [--threads N] [--quiet]     (continue from DIR/checkpoint.h5)
 //   dem-run SCENE.json --out DIR --prepare-only      (simple_shear: the specimen only)
+// Progress and a closing "done: ... wrote DIR/summary.json" line go to stderr (not with
+// --quiet); results do not depend on them.
 // Exit codes: 0 done, 2 invalid input, 3 numerical failure, 1 anything else.
 #include <omp.h>
 #include <sys/stat.h>
@@ -9,11 +11,9 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -22,6 +22,7 @@
 #include "gransweep/free_run.hpp"
 #include "gransweep/input_file.hpp"
 #include "gransweep/json_input.hpp"
+#include "gransweep/progress_display.hpp"
 #include "gransweep/run_dir_names.hpp"
 #include "gransweep/run_limits.hpp"
 #include "gransweep/scene.hpp"
@@ -32,57 +33,10 @@ namespace {
 
 namespace exit_code = gransweep::exit_code;
 
-// Progress on stderr: an updating line on a terminal, one line per 5 % otherwise.
-gransweep::ProgressFn make_progress(bool quiet, const std::string& phase) {
-  if (quiet) return {};
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  auto last_reported = std::make_shared<int>(-1);
-  const auto start = std::chrono::steady_clock::now();
-  return [tty, phase, last_reported, start](double fraction, double steps_per_second) {
-    const int percent = static_cast<int>(fraction * 100.0);
-    if (!tty && percent / 5 == *last_reported / 5 && fraction < 1.0) return;
-    *last_reported = percent;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
-    std::fprintf(stderr, "%s[%s] %3d%%  %.3g steps/s  ETA %.0f s%s", tty ? "\r" : "", phase.c_str(),
-                 percent, steps_per_second, eta, tty ? (fraction >= 1.0 ? "\n" : "") : "\n");
-    std::fflush(stderr);
-  };
-}
-
-// Shear progress: phase, percent, steps/s and ETA.
-gransweep::RunProgress make_phase_progress(bool quiet) {
-  if (quiet) return {};
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  struct State {
-    std::string phase;
-    int last = -1;
-    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
-  };
-  auto st = std::make_shared<State>();
-  return [tty, st](const std::string& phase, double fraction, double steps_per_second) {
-    if (phase != st->phase) {
-      if (tty && !st->phase.empty()) std::fputc('\n', stderr);
-      st->phase = phase;
-      st->last = -1;
-      st->start = std::chrono::steady_clock::now();
-    }
-    const int percent = static_cast<int>(fraction * 100.0);
-    if (percent == st->last || (!tty && percent / 5 == st->last / 5 && fraction < 1.0)) return;
-    st->last = percent;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - st->start).count();
-    const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
-    if (steps_per_second > 0)
-      std::fprintf(stderr, "%s[%s] %3d%%  %.3g steps/s  ETA %.0f s%s", tty ? "\r" : "",
-                   phase.c_str(), percent, steps_per_second, eta, tty ? "" : "\n");
-    else
-      std::fprintf(stderr, "%s[%s] %3d%%%s", tty ? "\r" : "", phase.c_str(), percent,
-                   tty ? "" : "\n");
-    std::fflush(stderr);
-  };
-}
+// Seconds between progress updates when --progress-interval is not given: a terminal
+// line updates often; a log (dem-sweep's worker.log, a batch job's stderr) stays sparse.
+constexpr double kTerminalInterval = 0.5;
+constexpr double kLogInterval = 60.0;
 
 }  // namespace
 
@@ -106,7 +60,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", gransweep::version_line("dem-run"));
   app.add_option("--threads", threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
-  app.add_flag("--quiet", quiet, "no progress output");
+  app.add_flag("--quiet", quiet, "no progress output and no closing line");
+  double interval = -1;
+  app.add_option("--progress-interval", interval,
+                 "seconds between progress updates (default 0.5 on a terminal, 60 otherwise; "
+                 "0: every report)")
+      ->check(CLI::NonNegativeNumber);
   bool prepare_only = false;
   app.add_flag("--prepare-only", prepare_only,
                "simple_shear: prepare and save the specimen (specimen.h5), do not shear");
@@ -122,6 +81,23 @@ int main(int argc, char** argv) {
     return exit_code::kInvalidInput;
   }
   const bool resume = !resume_dir.empty();
+  const auto started = std::chrono::steady_clock::now();
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  gransweep::ProgressDisplay display(stderr, terminal,
+                                     interval >= 0 ? interval
+                                     : terminal    ? kTerminalInterval
+                                                   : kLogInterval);
+  gransweep::ProgressFn progress;
+  if (!quiet) progress = [&display](const gransweep::Progress& p) { display.report(p); };
+  auto done = [&](const nlohmann::json& summary) {
+    if (quiet) return exit_code::kDone;
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    std::cerr << gransweep::done_line(
+                     summary, gransweep::run_dir::in(out_dir, gransweep::run_dir::kSummary), wall)
+              << "\n";
+    return exit_code::kDone;
+  };
   if (resume) {
     out_dir = resume_dir;
     scene_path = gransweep::run_dir::in(resume_dir, gransweep::run_dir::kScene);
@@ -142,11 +118,10 @@ int main(int argc, char** argv) {
             : gransweep::shear_time_step(scene);
     std::cerr << "dem-run: " << gransweep::describe_time_step(ts) << "\n";
     if (scene.kind == gransweep::SceneKind::kFree) {
-      nlohmann::json summary = gransweep::run_free_scene(
-          scene, make_progress(quiet, std::string(gransweep::to_string(scene.kind))));
+      nlohmann::json summary = gransweep::run_free_scene(scene, progress);
       gransweep::write_summary(gransweep::run_dir::in(out_dir, gransweep::run_dir::kSummary),
                                summary);
-      return exit_code::kDone;
+      return done(summary);
     }
     if (!resume) {  // the scene as run, for --resume, with its specimen path resolved
       nlohmann::json copy = gransweep::parse_json_input(
@@ -155,19 +130,18 @@ int main(int argc, char** argv) {
       gransweep::write_file_atomically(gransweep::run_dir::in(out_dir, gransweep::run_dir::kScene),
                                        copy.dump(2) + "\n");
     }
-    if (prepare_only) {
-      gransweep::prepare_specimen_only(scene, out_dir, make_phase_progress(quiet));
-      return exit_code::kDone;
-    }
-    gransweep::run_shear_scene(scene, out_dir, resume, make_phase_progress(quiet));
-    return exit_code::kDone;
+    if (prepare_only) return done(gransweep::prepare_specimen_only(scene, out_dir, progress));
+    return done(gransweep::run_shear_scene(scene, out_dir, resume, progress));
   } catch (const gransweep::InvalidInput& e) {
+    display.end_line();
     for (const auto& line : e.errors()) std::cerr << "error: " << line << "\n";
     return exit_code::kInvalidInput;
   } catch (const gransweep::NumericalFailure& e) {
+    display.end_line();
     std::cerr << "numerical failure: " << e.what() << "\n";
     return exit_code::kNumericalFailure;
   } catch (const std::exception& e) {
+    display.end_line();
     std::cerr << "error: " << e.what() << "\n";
     return exit_code::kOther;
   }

@@ -47,14 +47,22 @@ nlohmann::json run_free_scene(const Scene& scene, const ProgressFn& progress) {
   auto seconds_since_start = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  const std::uint64_t report_every = std::max<std::uint64_t>(1, steps / 50);
+  auto report = [&](std::uint64_t s) {
+    if (!progress) return;
+    Progress p;
+    p.phase = "free";
+    p.steps = static_cast<double>(s);
+    p.total_steps = static_cast<double>(steps);
+    p.fraction = steps > 0 ? p.steps / p.total_steps : 1.0;
+    progress(p);
+  };
+  const auto report_every = static_cast<std::uint64_t>(kProgressEverySteps);
+  if (steps > 0) report(0);
   for (std::uint64_t s = 1; s <= steps; ++s) {
     system.step();
-    if (progress && (s % report_every == 0 || s == steps)) {
-      progress(static_cast<double>(s) / static_cast<double>(steps),
-               static_cast<double>(s) / std::max(1e-9, seconds_since_start()));
-    }
+    if (s % report_every == 0 && s < steps) report(s);
   }
+  report(steps);
   const double wall = seconds_since_start();
 
   nlohmann::json summary;

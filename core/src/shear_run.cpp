@@ -140,11 +140,30 @@ class ShearDriver {
     }
     mean_diameter_ = dsum / static_cast<double>(nfree);
     free_particles_ = nfree;
+    if (series_.size() > 0) last_mu_s_ = series_["mu_s"].back();
   }
 
   double total_steps() const { return total_steps_; }
   const Driver& driver() const { return d_; }
   const ShearSeries& series() const { return series_; }
+
+  // The report of the shear phase so far (steps counted from the start of shear).
+  Progress progress() const {
+    Progress p;
+    const bool cyclic = scene_.loading.mode == LoadingMode::kCyclic;
+    p.phase = cyclic ? "cyclic" : "shear";
+    p.steps = d_.step;
+    p.total_steps = total_steps_;
+    p.fraction = total_steps_ > 0 ? d_.step / total_steps_ : 1.0;
+    p.strain = d_.u / d_.h0;
+    p.mu_s = last_mu_s_;
+    if (cyclic) {
+      p.cycles = scene_.loading.cycles;
+      const double done = std::floor(d_.travelled / (4.0 * amplitude_) * (1 + 1e-12));
+      p.cycle = std::min(p.cycles, static_cast<int>(done) + 1);
+    }
+    return p;
+  }
 
   // Advances one step; returns false when the loading is complete.
   bool advance() {
@@ -243,6 +262,7 @@ class ShearDriver {
     s.inertial_number =
         scene_.loading.shear_velocity / h * mean_diameter_ * std::sqrt(scene_.density / sigma);
     series_.append(s);
+    last_mu_s_ = s.mu_s;
     d_.n = d_.sum_tau = d_.sum_tau_eff = d_.sum_sigma = 0;
     d_.start_travelled = d_.travelled;
     d_.start_h = h;
@@ -289,6 +309,7 @@ class ShearDriver {
   PlatenServo servo_;
   double area_ = 0, amplitude_ = 0, total_travel_ = 0, total_steps_ = 0, mean_diameter_ = 0;
   std::size_t free_particles_ = 0;
+  std::optional<double> last_mu_s_;  // for progress reports only
 };
 
 void write_checkpoint_file(const std::string& dir, const System& sys, const ShearDriver& drv) {
@@ -305,7 +326,7 @@ TimeStep shear_time_step(const Scene& scene) {
 }
 
 nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool resume,
-                               const RunProgress& progress) {
+                               const ProgressFn& progress) {
   fs::create_directories(dir);
   const Particles probe = time_step_probe(scene);
   const TimeStep ts = resolve_time_step(scene, probe);
@@ -332,11 +353,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
       specimen_info = sp.meta;
       write_specimen(run_dir::in(dir, run_dir::kSpecimen), state, specimen_info);
     } else {
-      auto prep_progress = [&](const std::string& phase, double f) {
-        if (progress) progress(phase, f, 0.0);
-      };
-      PreparedSpecimen prepared =
-          prepare_specimen(scene, preparation_dt(scene, probe), prep_progress);
+      PreparedSpecimen prepared = prepare_specimen(scene, preparation_dt(scene, probe), progress);
       state = std::move(prepared.state);
       specimen_info = prepared.info;
       write_specimen(run_dir::in(dir, run_dir::kSpecimen), state, specimen_info);
@@ -361,7 +378,7 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
   const double start_step = drv.driver().step;
   const std::uint64_t every_steps = scene.output.checkpoint_every_steps;
   const double every_seconds = 60.0 * scene.output.checkpoint_every_minutes;
-  const double report_every = std::max(1.0, std::floor(drv.total_steps() / 200));
+  if (progress) progress(drv.progress());
   while (drv.advance()) {
     const double step = drv.driver().step;
     const bool by_steps =
@@ -373,11 +390,10 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
       write_checkpoint_file(dir, *sys, drv);
       last_checkpoint = Clock::now();
     }
-    if (progress && std::fmod(step, report_every) == 0.0) {
-      const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-      progress("shear", step / drv.total_steps(), (step - start_step) / std::max(elapsed, 1e-9));
-    }
+    if (progress && std::fmod(step, kProgressEverySteps) == 0.0 && step < drv.total_steps())
+      progress(drv.progress());
   }
+  if (progress) progress(drv.progress());
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   drv.write_snapshot_collection();
 
@@ -421,15 +437,13 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
 }
 
 nlohmann::json prepare_specimen_only(const Scene& scene, const std::string& dir,
-                                     const RunProgress& progress) {
+                                     const ProgressFn& progress) {
   fs::create_directories(dir);
   const Particles probe = time_step_probe(scene);
   resolve_time_step(scene, probe);  // refuses a shear dt above the stable step, as a run would
   const double dt = preparation_dt(scene, probe);
   const auto start = Clock::now();
-  PreparedSpecimen prepared = prepare_specimen(scene, dt, [&](const std::string& phase, double f) {
-    if (progress) progress(phase, f, 0.0);
-  });
+  PreparedSpecimen prepared = prepare_specimen(scene, dt, progress);
   write_specimen(run_dir::in(dir, run_dir::kSpecimen), prepared.state, prepared.info);
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   nlohmann::json summary = {{"kind", "specimen"},

@@ -199,7 +199,29 @@ struct Criteria {
     return std::abs(stress_error) < p.stress_tolerance && unbalanced < p.unbalanced_force_ratio &&
            kinetic_ratio < p.kinetic_ratio;
   }
+  // How far towards its limit each criterion has come, on a log scale (1 -> 0, limit -> 1:
+  // the ratios fall roughly exponentially); the least advanced one. 1 exactly when met.
+  double fraction(const Preparation& p) const {
+    auto towards = [](double x, double limit) {
+      if (x < limit) return 1.0;
+      if (limit >= 1.0) return 0.0;
+      return std::clamp(std::log(x) / std::log(limit), 0.0, 1.0);
+    };
+    return std::min({towards(std::abs(stress_error), p.stress_tolerance),
+                     towards(unbalanced, p.unbalanced_force_ratio),
+                     towards(kinetic_ratio, p.kinetic_ratio)});
+  }
 };
+
+void report(const ProgressFn& progress, std::string_view phase, double fraction,
+            std::uint64_t steps) {
+  if (!progress) return;
+  Progress p;
+  p.phase = phase;
+  p.fraction = fraction;
+  p.steps = static_cast<double>(steps);
+  progress(p);
+}
 
 Criteria measure(const System& s, double stress, double target) {
   const ContactCounts counts = s.contact_counts();
@@ -234,7 +256,7 @@ NumericalFailure not_settled(const char* stage, const Preparation& prep, const C
 
 }  // namespace
 
-PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProgress& progress) {
+PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const ProgressFn& progress) {
   const Preparation& prep = scene.specimen.preparation;
   const double target = scene.loading.normal_stress_kpa * 1e3;
   auto [box, particles] = random_loose_packing(scene);
@@ -252,6 +274,16 @@ PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProg
   // Stage 2: periodic consolidation with an affine height servo on sigma_yy.
   std::uint64_t steps = 0;
   Criteria c{-1, 1, 1};
+  // For the display only: while the packing is loose the criteria stand still and the
+  // compaction moves, from initial_fraction towards a dense random packing's solid
+  // fraction (about 0.6); the estimate is half of each.
+  const double start_height = sys.box().size[1];
+  auto consolidated = [&] {
+    const double phi = prep.initial_fraction * start_height / sys.box().size[1];
+    const double compaction =
+        std::clamp((phi - prep.initial_fraction) / (0.6 - prep.initial_fraction), 0.0, 1.0);
+    return 0.5 * compaction + 0.5 * c.fraction(prep);
+  };
   for (; steps < prep.max_steps; ++steps) {
     const double sigma_yy = sys.contact_virial()(1, 1) / sys.box().volume();
     const double error = (sigma_yy - target) / target;
@@ -261,12 +293,12 @@ PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProg
     sys.step();
     if (steps % check_every == 0) {
       c = measure(sys, sigma_yy, target);
-      if (progress)
-        progress("consolidate", std::min(0.99, 1.0 - std::min(1.0, std::abs(c.stress_error))));
       if (c.met(prep)) break;
+      report(progress, "consolidate", consolidated(), steps);
     }
   }
   if (!c.met(prep)) throw not_settled("periodic consolidation", prep, c);
+  report(progress, "consolidate", 1.0, steps);
   const std::uint64_t consolidation_steps = steps;
 
   // Stage 3: cut the platens and settle under the top-platen servo.
@@ -294,12 +326,13 @@ PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProg
     if (steps % check_every == 0) {
       platen_contacts = sys.group_contact_count(Group::kTopPlaten);
       c = measure(sys, sys.group_force(Group::kTopPlaten)[1] / servo.area, target);
-      if (progress)
-        progress("settle", std::min(0.99, 1.0 - std::min(1.0, std::abs(c.stress_error))));
       if (steps >= kMinSettleSteps && c.met(prep)) break;
+      report(progress, "settle",
+             std::min(c.fraction(prep), static_cast<double>(steps) / kMinSettleSteps), steps);
     }
   }
   if (!c.met(prep)) throw not_settled("settling under the platen", prep, c);
+  report(progress, "settle", 1.0, steps);
 
   // Bring everything to rest: the shear phase starts from a static specimen.
   SystemState state = sys.export_state();

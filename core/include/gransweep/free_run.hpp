@@ -2,9 +2,9 @@
 // loading, for a fixed duration. Used for users' own small scenes and analytic tests.
 #pragma once
 
-#include <functional>
 #include <nlohmann/json.hpp>
 
+#include "gransweep/progress.hpp"
 #include "gransweep/run_plan.hpp"
 #include "gransweep/scene.hpp"
 #include "gransweep/system.hpp"
@@ -13,9 +13,6 @@ namespace gransweep {
 
 Particles make_particles(const Scene& scene);
 System make_system(const Scene& scene, double dt);
-
-// Progress callback: fraction done in [0, 1], steps per second so far.
-using ProgressFn = std::function<void(double fraction, double steps_per_second)>;
 
 // Runs the scene to its duration and returns the summary (schemas/summary.schema.json).
 nlohmann::json run_free_scene(const Scene& scene, const ProgressFn& progress = {});

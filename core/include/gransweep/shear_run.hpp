@@ -12,30 +12,27 @@
 //   summary.json    written last, atomically
 #pragma once
 
-#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "gransweep/free_run.hpp"
+#include "gransweep/progress.hpp"
 #include "gransweep/scene.hpp"
 
 namespace gransweep {
-
-// phase ("prepare", "shear"), fraction done in [0, 1], steps per second.
-using RunProgress =
-    std::function<void(const std::string& phase, double fraction, double steps_per_second)>;
 
 // The shear phase's time step (as run_shear_scene resolves it; InvalidInput if refused).
 TimeStep shear_time_step(const Scene& scene);
 
 // Runs the scene into out_dir, or continues it from out_dir/checkpoint.h5 when resume is
-// set and a checkpoint exists. Returns the summary (also written to summary.json).
+// set and a checkpoint exists. Reports the preparation's phases (specimen.hpp), then
+// "shear" or "cyclic". Returns the summary (also written to summary.json).
 nlohmann::json run_shear_scene(const Scene& scene, const std::string& out_dir, bool resume,
-                               const RunProgress& progress = {});
+                               const ProgressFn& progress = {});
 
 // Prepares the scene's specimen only: writes out_dir/specimen.h5 and a summary.json of
 // kind "specimen". Shear jobs that share a preparation use this file (specimen.file).
 nlohmann::json prepare_specimen_only(const Scene& scene, const std::string& out_dir,
-                                     const RunProgress& progress = {});
+                                     const ProgressFn& progress = {});
 
 }  // namespace gransweep

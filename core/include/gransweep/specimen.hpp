@@ -15,10 +15,10 @@
 //     preparation's tolerances.
 #pragma once
 
-#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "gransweep/progress.hpp"
 #include "gransweep/scene.hpp"
 #include "gransweep/system.hpp"
 #include "gransweep/system_state.hpp"
@@ -45,10 +45,9 @@ ContactParams preparation_contact(const Scene& scene);
 // says) at random non-overlapping positions in a periodic box at initial_fraction.
 std::pair<Box, Particles> random_loose_packing(const Scene& scene);
 
-using PhaseProgress = std::function<void(const std::string& phase, double fraction)>;
-
-// Runs stages 1-3. Throws std::runtime_error if the criteria are not met in max_steps.
-PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const PhaseProgress& progress);
+// Runs stages 1-3, reporting phases "consolidate" (stage 2) and "settle" (stage 3). Throws
+// NumericalFailure if the criteria are not met in max_steps.
+PreparedSpecimen prepare_specimen(const Scene& scene, double dt, const ProgressFn& progress);
 
 // Shared with the shear phase: the platen servo velocity that drives the measured normal
 // stress towards the target.
