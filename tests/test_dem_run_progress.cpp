@@ -24,6 +24,7 @@ struct Line {
   int percent;
   double strain;  // NaN when the line has none
   bool has_mu_s;
+  int cycle;  // 0 when the line has none
 };
 
 struct Log {
@@ -35,11 +36,12 @@ Log run_logged(const std::vector<std::string>& args, const fs::path& err) {
   const int code = gransweep::testing::wait_exit(gransweep::testing::spawn_dem_run(args, err));
   EXPECT_EQ(code, 0);
   std::ifstream in(err);
-  const std::regex progress(R"(^\[(\w+)\] +(\d+)%(.*)$)"), strain(R"(strain (-?[0-9.]+))");
+  const std::regex progress(R"(^\[(\w+)\] +(\d+)%(.*)$)"), strain(R"(strain (-?[0-9.]+))"),
+      cycle(R"(cycle (\d+)/)");
   Log log;
   for (std::string l; std::getline(in, l);) {
     EXPECT_EQ(l.find('\r'), std::string::npos) << "a log gets whole lines: " << l;
-    std::smatch m, s;
+    std::smatch m, s, c;
     if (!std::regex_match(l, m, progress)) {
       log.other.push_back(l);
       continue;
@@ -47,9 +49,22 @@ Log run_logged(const std::vector<std::string>& args, const fs::path& err) {
     const std::string rest = m[3];
     log.progress.push_back({m[1], std::stoi(m[2]),
                             std::regex_search(rest, s, strain) ? std::stod(s[1]) : std::nan(""),
-                            rest.find("mu_s ") != std::string::npos});
+                            rest.find("mu_s ") != std::string::npos,
+                            std::regex_search(rest, c, cycle) ? std::stoi(c[1]) : 0});
   }
   return log;
+}
+
+// A small specimen (scale 0.03, about 525 spheres) with the given loading and output,
+// every report printed (--progress-interval 0).
+Log run_small_shear(nlohmann::json scene, const fs::path& dir) {
+  scene["kind"] = "simple_shear";
+  scene["specimen"] = {{"scale", 0.03}};
+  scene["numerics"] = {{"rotational_inertia_scale", 100}};
+  std::ofstream(dir / "scene.json") << scene.dump();
+  return run_logged({(dir / "scene.json").string(), "--out", (dir / "run").string(), "--threads",
+                     "1", "--progress-interval", "0"},
+                    dir / "stderr.txt");
 }
 
 // Phases in order of appearance, each with its lines; a phase never comes back.
@@ -77,15 +92,9 @@ TEST(DemRunProgress, ShearRunReportsEveryPhaseUpTo100AndClosesNamingTheSummary) 
   const ScratchDir scratch("progress");
   const fs::path& dir = scratch.path();
   const nlohmann::json scene = {
-      {"kind", "simple_shear"},
-      {"specimen", {{"scale", 0.03}}},
       {"loading", {{"shear_velocity", 1.0}, {"max_strain", 0.02}, {"steady_from", 0.005}}},
-      {"numerics", {{"rotational_inertia_scale", 100}}},
       {"output", {{"every_strain", 0.0025}}}};
-  std::ofstream(dir / "scene.json") << scene.dump();
-  const Log log = run_logged({(dir / "scene.json").string(), "--out", (dir / "run").string(),
-                              "--threads", "1", "--progress-interval", "0"},
-                             dir / "stderr.txt");
+  const Log log = run_small_shear(scene, dir);
 
   const auto phases = by_phase(log);
   ASSERT_EQ(phases.size(), 3u);
@@ -114,6 +123,25 @@ TEST(DemRunProgress, ShearRunReportsEveryPhaseUpTo100AndClosesNamingTheSummary) 
   const std::string tail = "; wrote " + (dir / "run/summary.json").string();
   ASSERT_GE(done.size(), tail.size());
   EXPECT_EQ(done.substr(done.size() - tail.size()), tail) << done;
+}
+
+// A cyclic run's phase is "cyclic" and counts its cycles up to the last.
+TEST(DemRunProgress, CyclicRunCountsItsCycles) {
+  const ScratchDir scratch("progress");
+  const fs::path& dir = scratch.path();
+  const nlohmann::json scene = {
+      {"loading",
+       {{"mode", "cyclic"}, {"shear_velocity", 1.0}, {"strain_amplitude", 0.005}, {"cycles", 2}}}};
+  const Log log = run_small_shear(scene, dir);
+  const auto phases = by_phase(log);
+  ASSERT_EQ(phases.size(), 3u);
+  ASSERT_EQ(phases[2].first, "cyclic");
+  const std::vector<Line>& cyclic = phases[2].second;
+  expect_monotone_to_100("cyclic", cyclic);
+  EXPECT_EQ(cyclic.front().cycle, 1);
+  for (std::size_t k = 1; k < cyclic.size(); ++k)
+    EXPECT_GE(cyclic[k].cycle, cyclic[k - 1].cycle) << "line " << k;
+  EXPECT_EQ(cyclic.back().cycle, 2);
 }
 
 TEST(DemRunProgress, ALogOfAShortRunHasOnlyTheClosingLineOfEachPhase) {

@@ -140,7 +140,7 @@ class ShearDriver {
     }
     mean_diameter_ = dsum / static_cast<double>(nfree);
     free_particles_ = nfree;
-    if (series_.size() > 0) last_mu_s_ = series_["mu_s"].back();
+    if (series_.size() > 0) last_mu_s_ = series_[mu_s_column()].back();
   }
 
   double total_steps() const { return total_steps_; }
@@ -262,12 +262,18 @@ class ShearDriver {
     s.inertial_number =
         scene_.loading.shear_velocity / h * mean_diameter_ * std::sqrt(scene_.density / sigma);
     series_.append(s);
-    last_mu_s_ = s.mu_s;
+    last_mu_s_ = scene_.loading.mode == LoadingMode::kCyclic ? s.mu_s_eff : s.mu_s;
     d_.n = d_.sum_tau = d_.sum_tau_eff = d_.sum_sigma = 0;
     d_.start_travelled = d_.travelled;
     d_.start_h = h;
     d_.start_dissipated = dissipated_total(L);
     d_.start_energy = held_energy(L);
+  }
+
+  // The mu_s progress shows, as the summary's mu_s_mean takes it: cyclic runs in the
+  // direction of shear.
+  const char* mu_s_column() const {
+    return scene_.loading.mode == LoadingMode::kCyclic ? "mu_s_eff" : "mu_s";
   }
 
   std::string snapshot_name(std::size_t k) const { return run_dir::snapshot(k); }
