@@ -59,6 +59,7 @@ add_library(gransweep_core
   src/specimen.cpp
   src/shear_series.cpp
   src/shear_run.cpp
+  src/continue_run.cpp
   src/blocking_error.cpp
   src/mser.cpp
   src/sha256.cpp

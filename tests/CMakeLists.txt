@@ -22,6 +22,7 @@ add_executable(gransweep_tests
   test_h5_io.cpp
   test_shear.cpp
   test_resume.cpp
+  test_continue.cpp
   test_gravity.cpp
   test_blocking_error.cpp
   test_mser.cpp

@@ -2,6 +2,7 @@
 //   dem-run SCENE.json --out DIR [--threads N] [--quiet]
 //   dem-run --resume DIR [--threads N] [--quiet]     (continue from DIR/checkpoint.h5)
 //   dem-run SCENE.json --out DIR --prepare-only      (simple_shear: the specimen only)
+//   dem-run --continue DIR --to-strain S | --to-cycles N   (go on to more strain or cycles)
 // Progress and a closing "done: ... wrote DIR/summary.json" line go to stderr (not with
 // --quiet); results do not depend on them.
 // Exit codes: 0 done, 2 invalid input, 3 numerical failure, 1 anything else.
@@ -17,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "gransweep/continue_run.hpp"
 #include "gransweep/errors.hpp"
 #include "gransweep/exit_codes.hpp"
 #include "gransweep/free_run.hpp"
@@ -55,6 +57,18 @@ int main(int argc, char** argv) {
   auto* resume_opt = app.add_option("--resume", resume_dir,
                                     "continue the run in DIR from its checkpoint (shear scenes)");
   resume_opt->excludes(scene_opt)->excludes(out_opt);
+  std::string continue_dir;
+  gransweep::ContinueTarget target;
+  auto* continue_opt = app.add_option(
+      "--continue", continue_dir,
+      "go on with the shear run in DIR (finished or interrupted) to --to-strain or --to-cycles");
+  continue_opt->excludes(scene_opt)->excludes(out_opt)->excludes(resume_opt);
+  auto* to_strain = app.add_option("--to-strain", target.to_strain,
+                                   "--continue, monotonic runs: the new max_strain")
+                        ->needs(continue_opt);
+  app.add_option("--to-cycles", target.to_cycles, "--continue, cyclic runs: the new cycles")
+      ->needs(continue_opt)
+      ->excludes(to_strain);
   scene_opt->needs(out_opt);
   out_opt->needs(scene_opt);
   app.set_version_flag("--version", gransweep::version_line("dem-run"));
@@ -76,11 +90,15 @@ int main(int argc, char** argv) {
     return code == 0 ? exit_code::kDone : exit_code::kInvalidInput;
   }
   if (threads > 0) omp_set_num_threads(threads);
-  if (scene_path.empty() && resume_dir.empty()) {
-    std::cerr << "error: give a SCENE with --out DIR, or --resume DIR\n";
+  if (scene_path.empty() && resume_dir.empty() && continue_dir.empty()) {
+    std::cerr << "error: give a SCENE with --out DIR, --resume DIR or --continue DIR\n";
     return exit_code::kInvalidInput;
   }
-  const bool resume = !resume_dir.empty();
+  if (!continue_dir.empty() && !target.to_strain && !target.to_cycles) {
+    std::cerr << "error: --continue: give --to-strain S (monotonic) or --to-cycles N (cyclic)\n";
+    return exit_code::kInvalidInput;
+  }
+  const bool resume = !resume_dir.empty() || !continue_dir.empty();
   const auto started = std::chrono::steady_clock::now();
   const bool terminal = isatty(STDERR_FILENO) != 0;
   gransweep::ProgressDisplay display(stderr, terminal,
@@ -99,11 +117,13 @@ int main(int argc, char** argv) {
     return exit_code::kDone;
   };
   if (resume) {
-    out_dir = resume_dir;
-    scene_path = gransweep::run_dir::in(resume_dir, gransweep::run_dir::kScene);
+    out_dir = resume_dir.empty() ? continue_dir : resume_dir;
+    scene_path = gransweep::run_dir::in(out_dir, gransweep::run_dir::kScene);
   }
 
   try {
+    // Made a run of the extended scene, interrupted where the old one ends: resumed below.
+    if (!continue_dir.empty()) gransweep::prepare_continuation(continue_dir, target);
     const gransweep::Scene scene = gransweep::load_scene_file(scene_path);
     if (resume &&
         std::filesystem::exists(gransweep::run_dir::in(out_dir, gransweep::run_dir::kSummary))) {

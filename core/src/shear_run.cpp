@@ -327,10 +327,10 @@ class ShearDriver {
   std::optional<double> last_mu_s_;  // for progress reports only
 };
 
-void write_checkpoint_file(const std::string& dir, const System& sys, const ShearDriver& drv) {
+void write_checkpoint_file(const std::string& path, const System& sys, const ShearDriver& drv) {
   std::map<std::string, std::vector<double>> arrays = drv.series().to_arrays();
   arrays["driver"] = drv.driver().to_array();
-  write_checkpoint(run_dir::in(dir, run_dir::kCheckpoint), sys.export_state(),
+  write_checkpoint(path, sys.export_state(),
                    {{"format", "gransweep-shear-checkpoint"}, {"step", drv.driver().step}}, arrays);
 }
 
@@ -395,15 +395,21 @@ nlohmann::json run_shear_scene(const Scene& scene, const std::string& dir, bool 
   const double every_seconds = 60.0 * scene.output.checkpoint_every_minutes;
   drv.write_due_snapshots();
   if (progress) progress(drv.progress());
+  // The state dem-run --continue starts from: one step before the end, the last state a
+  // longer run shares (the final step is shortened to land on the run's total strain).
+  const std::string continue_path = run_dir::in(dir, run_dir::kContinue);
+  const double continue_step = drv.total_steps() - 1;
+  if (drv.driver().step == continue_step) write_checkpoint_file(continue_path, *sys, drv);
   while (drv.advance()) {
     const double step = drv.driver().step;
+    if (step == continue_step) write_checkpoint_file(continue_path, *sys, drv);
     const bool by_steps =
         every_steps > 0 && std::fmod(step, static_cast<double>(every_steps)) == 0.0;
     const bool by_time =
         every_seconds > 0 &&
         std::chrono::duration<double>(Clock::now() - last_checkpoint).count() > every_seconds;
     if ((by_steps || by_time) && step < drv.total_steps()) {
-      write_checkpoint_file(dir, *sys, drv);
+      write_checkpoint_file(checkpoint_path, *sys, drv);
       last_checkpoint = Clock::now();
     }
     if (progress && std::fmod(step, kProgressEverySteps) == 0.0 && step < drv.total_steps())

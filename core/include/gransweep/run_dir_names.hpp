@@ -12,6 +12,10 @@ namespace gransweep::run_dir {
 inline constexpr const char* kScene = "scene.json";          // the resolved scene it ran
 inline constexpr const char* kSummary = "summary.json";      // schemas/summary.schema.json
 inline constexpr const char* kCheckpoint = "checkpoint.h5";  // a run to resume
+// A shear run's state one step before its end (a checkpoint): dem-run --continue goes on
+// from it to more strain, bitwise as one longer run (the last step of a run is cut short
+// to land on max_strain, so the final state itself is not on the longer run's path).
+inline constexpr const char* kContinue = "continue.h5";
 inline constexpr const char* kSpecimen = "specimen.h5";      // the prepared packing
 inline constexpr const char* kSeries = "series.h5";          // the time series
 inline constexpr const char* kSnapshots = "snapshots.xmf";   // the snapshots' collection

@@ -9,6 +9,7 @@
 //   series.h5       the time series, one dataset per quantity (docs in the file)
 //   snapshot_K.h5/.xmf, snapshots.xmf   particle snapshots for ParaView
 //   checkpoint.h5   the latest checkpoint (removed when the run completes)
+//   continue.h5     the state one step before the end, kept (dem-run --continue)
 //   summary.json    written last, atomically
 #pragma once
 
