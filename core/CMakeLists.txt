@@ -60,6 +60,7 @@ add_library(gransweep_core
   src/shear_series.cpp
   src/shear_run.cpp
   src/continue_run.cpp
+  src/progress_file.cpp
   src/blocking_error.cpp
   src/mser.cpp
   src/sha256.cpp

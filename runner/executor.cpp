@@ -37,6 +37,7 @@
 #include "job_queue.hpp"
 #include "precision.hpp"
 #include "run_dir.hpp"
+#include "run_dir_file.hpp"
 #include "run_display.hpp"
 #include "runner_lock.hpp"
 #include "worker_command.hpp"
@@ -76,6 +77,7 @@ struct Worker {
   bool resumed = false;
   bool cancelled = false;  // its job was cancelled: SIGTERMed, the state stays cancelled
   bool stopping = false;   // the runner is stopping: SIGTERMed, the job goes back to pending
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
 };
 
 class Runner {
@@ -264,9 +266,28 @@ class Runner {
   JobCounts counts() { return scope_counts(db_, o_.campaign); }
 
   void progress(bool final) {
-    if (display_.due(final))  // two queries, so at most once a second
-      display_.update(scope_counts(db_, o_.campaign, "run"),
-                      scope_counts(db_, o_.campaign, "specimen"), final);
+    if (!display_.due(final)) return;  // two queries and a file per worker: once a second
+    std::vector<RunningJob> running;
+    const auto now = Clock::now();
+    for (const auto& [pid, w] : live_) {
+      running.push_back(
+          {worker_seconds_left(w.run_dir), std::chrono::duration<double>(now - w.started).count()});
+    }
+    display_.update(scope_counts(db_, o_.campaign, "run"),
+                    scope_counts(db_, o_.campaign, "specimen"), final, &running, workers_);
+  }
+
+  // A worker's seconds to go from its progress.json (its steps/s and steps left), when it
+  // is in a phase of known length (shear, cyclic, free); nullopt otherwise or unreadable.
+  static std::optional<double> worker_seconds_left(const fs::path& run_dir) {
+    try {
+      const nlohmann::json p =
+          nlohmann::json::parse(read_run_dir_file(run_dir / gransweep::run_dir::kProgress, 4096));
+      if (p.value("total_steps", 0.0) > 0 && p["eta_seconds"].is_number())
+        return p["eta_seconds"].get<double>();
+    } catch (const std::exception&) {
+    }
+    return std::nullopt;
   }
 
   // Claims up to n pending jobs (one transaction) and starts their workers.
@@ -389,7 +410,7 @@ class Runner {
     if (exited && code == 0) {
       try {
         ingest_summary(db_, w.hash, w.scene_json, read_summary(w.run_dir));
-        display_.job_finished();
+        display_.job_finished(std::chrono::duration<double>(Clock::now() - w.started).count());
       } catch (const SummaryError& e) {
         mark(w.hash, "failed", 0, e.what());
       }

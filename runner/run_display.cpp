@@ -3,7 +3,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <functional>
 #include <iostream>
+#include <queue>
 #include <sstream>
 
 #include "campaign_db.hpp"
@@ -52,16 +54,50 @@ ProgressDisplay::ProgressDisplay(bool quiet, std::string running_label)
       start_(Clock::now()),
       last_finish_(start_) {}
 
-void ProgressDisplay::job_finished() {
+std::optional<double> campaign_eta(const std::vector<RunningJob>& running, long long pending,
+                                   int workers, std::optional<double> mean_job) {
+  // Min-heap of the times the workers become free.
+  std::priority_queue<double, std::vector<double>, std::greater<double>> free_at;
+  double end = 0;
+  for (const RunningJob& j : running) {
+    double left = 0;
+    if (j.remaining) {
+      left = std::max(0.0, *j.remaining);
+    } else if (mean_job) {
+      left = std::max(0.0, *mean_job - j.elapsed);
+    } else {
+      return std::nullopt;
+    }
+    free_at.push(left);
+    end = std::max(end, left);
+  }
+  if (pending == 0) return end;
+  if (!mean_job) return std::nullopt;
+  for (int k = static_cast<int>(running.size()); k < std::max(1, workers); ++k) free_at.push(0);
+  for (long long k = 0; k < pending; ++k) {
+    const double t = free_at.top() + *mean_job;
+    free_at.pop();
+    free_at.push(t);
+    end = std::max(end, t);
+  }
+  return end;
+}
+
+void ProgressDisplay::job_finished(std::optional<double> seconds) {
   ++finished_;
   last_finish_ = Clock::now();
+  if (seconds) {
+    timed_seconds_ += *seconds;
+    ++timed_;
+  }
 }
 
 bool ProgressDisplay::due(bool final) const {
   return !quiet_ && (final || Clock::now() - last_shown_ >= std::chrono::seconds(1));
 }
 
-void ProgressDisplay::update(const JobCounts& c, const JobCounts& specimens, bool final) {
+void ProgressDisplay::update(const JobCounts& c, const JobCounts& specimens, bool final,
+                             const std::vector<RunningJob>* running, int workers) {
   if (!due(final)) return;
   const auto now = Clock::now();
   std::ostringstream line;
@@ -72,9 +108,17 @@ void ProgressDisplay::update(const JobCounts& c, const JobCounts& specimens, boo
   const std::string counts_text = line.str();
   line << ", ETA ";
   const long long left = c.at("pending") + c.at("running") + preparing;
+  const std::optional<double> mean_job =
+      timed_ > 0 ? std::optional<double>(timed_seconds_ / static_cast<double>(timed_))
+                 : std::nullopt;
+  const std::optional<double> eta =
+      running ? campaign_eta(*running, c.at("pending") + specimens.at("pending"), workers, mean_job)
+              : std::nullopt;
   if (left == 0) {
     line << "0 s";
-  } else if (finished_ > 0) {
+  } else if (eta) {
+    line << static_cast<long long>(*eta + 0.5) << " s";
+  } else if (finished_ > 0 && !running) {
     const double per_job = std::chrono::duration<double>(last_finish_ - start_).count() /
                            static_cast<double>(finished_);
     const double since = std::chrono::duration<double>(now - last_finish_).count();

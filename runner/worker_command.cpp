@@ -24,7 +24,9 @@ std::vector<std::string> worker_arguments(WorkerTask task, const std::filesystem
     args = {(run_dir / gransweep::run_dir::kScene).string(), "--out", run_dir.string()};
     if (task == WorkerTask::kPrepare) args.push_back("--prepare-only");
   }
-  args.insert(args.end(), {"--quiet", "--threads", threads});
+  // progress.json: what the runner's ETA reads of a running job.
+  args.insert(args.end(), {"--progress-file", (run_dir / gransweep::run_dir::kProgress).string(),
+                           "--quiet", "--threads", threads});
   return args;
 }
 

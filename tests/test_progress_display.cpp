@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "gransweep/progress_display.hpp"
+#include "gransweep/progress_file.hpp"
 
 namespace {
 
@@ -129,3 +131,34 @@ TEST(ProgressDisplay, ClosingLineHasTheKeyNumbersAndTheSummaryPath) {
 }
 
 }  // namespace
+
+// --progress-file, on a fake clock: the phase's measured rate and the seconds its steps
+// left take at that rate; rewritten at most once per interval; the last report always.
+TEST(ProgressFile, HoldsThePhasesRateAndSecondsLeftAndIsThrottled) {
+  const std::string path = ::testing::TempDir() + "progress-file-test.json";
+  double now = 100;
+  gransweep::ProgressFile file(path, 5.0, [&now] { return now; });
+  auto read = [&path] {
+    std::FILE* f = std::fopen(path.c_str(), "r");
+    std::string text;
+    for (int c; f && (c = std::fgetc(f)) != EOF;) text += static_cast<char>(c);
+    if (f) std::fclose(f);
+    return nlohmann::json::parse(text);
+  };
+  file.report(at("consolidate", 0.5, 300));  // the first report of a run is written
+  EXPECT_EQ(read()["phase"], "consolidate");
+  EXPECT_TRUE(read()["eta_seconds"].is_null());  // its length is not known
+  file.report(at("shear", 0.0, 0, 1000));        // a new phase: the rate starts again
+  now = 104;
+  file.report(at("shear", 0.4, 400, 1000));  // within 5 s of the last write: not written
+  EXPECT_EQ(read()["phase"], "consolidate");
+  now = 110;
+  file.report(at("shear", 0.5, 500, 1000));  // 500 steps in 10 s: 50 steps/s, 10 s left
+  EXPECT_EQ(read()["steps_per_second"], 50.0);
+  EXPECT_EQ(read()["eta_seconds"], 10.0);
+  EXPECT_EQ(read()["total_steps"], 1000.0);
+  now = 111;
+  file.report(at("shear", 1.0, 1000, 1000));  // the last report, whatever the interval
+  EXPECT_EQ(read()["eta_seconds"], 0.0);
+  std::remove(path.c_str());
+}

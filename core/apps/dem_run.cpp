@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "gransweep/continue_run.hpp"
@@ -25,6 +26,7 @@
 #include "gransweep/input_file.hpp"
 #include "gransweep/json_input.hpp"
 #include "gransweep/progress_display.hpp"
+#include "gransweep/progress_file.hpp"
 #include "gransweep/run_dir_names.hpp"
 #include "gransweep/run_limits.hpp"
 #include "gransweep/scene.hpp"
@@ -39,6 +41,8 @@ namespace exit_code = gransweep::exit_code;
 // line updates often; a log (dem-sweep's worker.log, a batch job's stderr) stays sparse.
 constexpr double kTerminalInterval = 0.5;
 constexpr double kLogInterval = 60.0;
+// Seconds between two writes of --progress-file: fresh enough for an ETA, cheap.
+constexpr double kProgressFileInterval = 5.0;
 
 }  // namespace
 
@@ -75,6 +79,10 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   app.add_flag("--quiet", quiet, "no progress output and no closing line");
+  std::string progress_path;
+  app.add_option("--progress-file", progress_path,
+                 "keep the latest progress in this JSON file (phase, fraction, steps/s, ETA), "
+                 "rewritten atomically at most every 5 s; dem-sweep run reads it for its ETA");
   double interval = -1;
   app.add_option("--progress-interval", interval,
                  "seconds between progress updates (default 0.5 on a terminal, 60 otherwise; "
@@ -106,7 +114,16 @@ int main(int argc, char** argv) {
                                      : terminal    ? kTerminalInterval
                                                    : kLogInterval);
   gransweep::ProgressFn progress;
-  if (!quiet) progress = [&display](const gransweep::Progress& p) { display.report(p); };
+  std::optional<gransweep::ProgressFile> progress_file;
+  if (!progress_path.empty())
+    progress_file.emplace(progress_path, kProgressFileInterval,
+                          gransweep::ProgressDisplay::steady_clock());
+  if (!quiet || progress_file) {
+    progress = [&display, &progress_file, quiet](const gransweep::Progress& p) {
+      if (!quiet) display.report(p);
+      if (progress_file) progress_file->report(p);
+    };
+  }
   auto done = [&](const nlohmann::json& summary) {
     if (quiet) return exit_code::kDone;
     const double wall =

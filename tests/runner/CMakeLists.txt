@@ -4,6 +4,7 @@ add_executable(gransweep_runner_tests
   test_scene_identity.cpp
   test_dem_sweep_cli.cpp
   test_core_count.cpp
+  test_run_display.cpp
 )
 target_link_libraries(gransweep_runner_tests PRIVATE gransweep_runner GTest::gtest_main)
 target_compile_definitions(gransweep_runner_tests PRIVATE

@@ -192,6 +192,12 @@ TEST(DemSweepRun, FreeCampaignWithTwoWorkers) {
               s["energy_balance_error"].get<double>());
     EXPECT_EQ(d.real("SELECT wall_seconds" + where), s["wall_seconds"].get<double>());
     EXPECT_TRUE(fs::exists(runs_dir(db) / hash / "worker.log"));
+    // The worker's last progress, as the runner's ETA reads it: the phase done.
+    const json progress = json::parse(read_file(runs_dir(db) / hash / "progress.json"));
+    EXPECT_EQ(progress["phase"], "free");
+    EXPECT_EQ(progress["fraction"], 1.0);
+    EXPECT_EQ(progress["eta_seconds"], 0.0);
+    EXPECT_EQ(progress["steps"], s["steps"]);
     // The scene the worker ran is the job's scene.
     EXPECT_EQ(json::parse(read_file(runs_dir(db) / hash / "scene.json")),
               json::parse(d.text("SELECT scene_json FROM jobs WHERE hash = '" + hash + "'")));

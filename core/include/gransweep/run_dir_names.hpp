@@ -20,6 +20,7 @@ inline constexpr const char* kSpecimen = "specimen.h5";      // the prepared pac
 inline constexpr const char* kSeries = "series.h5";          // the time series
 inline constexpr const char* kSnapshots = "snapshots.xmf";   // the snapshots' collection
 inline constexpr const char* kWorkerLog = "worker.log";      // dem-sweep: the worker's output
+inline constexpr const char* kProgress = "progress.json";    // a worker's latest progress
 
 // snapshot_000.h5, snapshot_001.h5, ...: snapshot k (three digits at least).
 inline constexpr const char* kSnapshotPrefix = "snapshot_";
