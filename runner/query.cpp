@@ -269,6 +269,22 @@ void write_csv(const QueryResult& result, std::ostream& out) {
   }
 }
 
+nlohmann::ordered_json row_json(const QueryResult& result, std::size_t r) {
+  nlohmann::ordered_json object = nlohmann::ordered_json::object();
+  for (std::size_t c = 0; c < result.columns.size(); ++c) {
+    const QueryCell& cell = result.rows[r][c];
+    nlohmann::ordered_json& v = object[result.columns[c]];
+    if (const auto* n = std::get_if<long long>(&cell)) {
+      v = *n;
+    } else if (const auto* d = std::get_if<double>(&cell)) {
+      if (std::isfinite(*d)) v = *d;  // else null: JSON has no infinity
+    } else if (const auto* s = std::get_if<std::string>(&cell)) {
+      v = *s;
+    }
+  }
+  return object;
+}
+
 void write_json(const QueryResult& result, std::ostream& out) {
   if (result.rows.empty()) {
     out << "[]\n";
@@ -276,19 +292,9 @@ void write_json(const QueryResult& result, std::ostream& out) {
   }
   out << "[\n";
   for (std::size_t r = 0; r < result.rows.size(); ++r) {
-    nlohmann::ordered_json object = nlohmann::ordered_json::object();
-    for (std::size_t c = 0; c < result.columns.size(); ++c) {
-      const QueryCell& cell = result.rows[r][c];
-      nlohmann::ordered_json& v = object[result.columns[c]];
-      if (const auto* n = std::get_if<long long>(&cell)) {
-        v = *n;
-      } else if (const auto* d = std::get_if<double>(&cell)) {
-        if (std::isfinite(*d)) v = *d;  // else null: JSON has no infinity
-      } else if (const auto* s = std::get_if<std::string>(&cell)) {
-        v = *s;
-      }
-    }
-    out << "  " << object.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace)
+    out << "  "
+        << row_json(result, r).dump(-1, ' ', false,
+                                    nlohmann::ordered_json::error_handler_t::replace)
         << (r + 1 < result.rows.size() ? ",\n" : "\n");
   }
   out << "]\n";

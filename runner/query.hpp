@@ -4,6 +4,7 @@
 #pragma once
 
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -61,5 +62,9 @@ QueryResult run_query(sqlite3* db, const QueryOptions& options);
 void write_table(const QueryResult& result, std::ostream& out);  // aligned, with a header
 void write_csv(const QueryResult& result, std::ostream& out);    // header row, RFC 4180 quoting
 void write_json(const QueryResult& result, std::ostream& out);   // array of one object per row
+
+// Row r as the JSON object write_json prints (column -> value; NULL and non-finite
+// numbers as null), e.g. for dem-sweep serve's API.
+nlohmann::ordered_json row_json(const QueryResult& result, std::size_t r);
 
 }  // namespace gransweep::runner

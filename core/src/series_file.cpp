@@ -58,4 +58,24 @@ void write_series(const std::string& path, const std::vector<SeriesColumn>& colu
   });
 }
 
+std::vector<SeriesColumn> read_series(const std::string& path) {
+  return read_h5<std::vector<SeriesColumn>>(path, "series", [](const H5::Group& root) {
+    std::vector<SeriesColumn> out;
+    for (hsize_t k = 0; k < root.getNumObjs(); ++k) {
+      const std::string name = root.getObjnameByIdx(k);
+      if (root.childObjType(name) != H5O_TYPE_DATASET) continue;
+      const H5::DataSet ds = root.openDataSet(name);
+      if (ds.getDataType().getClass() != H5T_FLOAT || ds.getSpace().getSimpleExtentNdims() != 1)
+        continue;
+      SeriesColumn c;
+      c.name = name;
+      if (ds.attrExists("units")) c.unit = read_attr_string(ds, "units");
+      if (ds.attrExists("description")) c.description = read_attr_string(ds, "description");
+      c.values = read_array<double>(root, name, 0);
+      out.push_back(std::move(c));
+    }
+    return out;
+  });
+}
+
 }  // namespace gransweep

@@ -22,4 +22,9 @@ struct SeriesColumn {
 void write_series(const std::string& path, const std::vector<SeriesColumn>& columns,
                   const nlohmann::json& attributes);
 
+// The columns of a series file (its 1-D double datasets, in name order, with their units
+// and descriptions; other objects are skipped). Follows a symlink at `path`: a caller that
+// must not checks the file first (dem-sweep serve reads run directories that way).
+std::vector<SeriesColumn> read_series(const std::string& path);
+
 }  // namespace gransweep
