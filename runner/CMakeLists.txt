@@ -56,3 +56,30 @@ target_sources(dem-sweep PRIVATE executor_command.cpp)
 set_property(SOURCE executor.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              GRANSWEEP_DEM_RUN_PATH="$<TARGET_FILE:dem-run>")
 add_dependencies(dem-sweep dem-run)
+
+# dem-sweep serve: the read-only campaign dashboard (cpp-httplib, Debian libcpp-httplib-dev).
+# Its pages, styles and scripts (runner/dashboard/) are embedded, so the binary serves
+# nothing from disk but run-directory files and needs no network.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+set(GRANSWEEP_DASHBOARD_EMBED ${CMAKE_CURRENT_BINARY_DIR}/gransweep/dashboard_embedded.hpp)
+set(GRANSWEEP_DASHBOARD_NAMES kCampaignsHtml kCampaignHtml kJobHtml kDashboardCss kCommonJs
+                              kPlotJs kCampaignsJs kCampaignJs kJobJs)
+set(GRANSWEEP_DASHBOARD_FILES campaigns.html campaign.html job.html dashboard.css common.js
+                              plot.js campaigns.js campaign.js job.js)
+list(TRANSFORM GRANSWEEP_DASHBOARD_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/)
+string(REPLACE ";" "$<SEMICOLON>" dashboard_names "${GRANSWEEP_DASHBOARD_NAMES}")
+string(REPLACE ";" "$<SEMICOLON>" dashboard_files "${GRANSWEEP_DASHBOARD_FILES}")
+add_custom_command(
+  OUTPUT ${GRANSWEEP_DASHBOARD_EMBED}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${GRANSWEEP_DASHBOARD_EMBED} "-DNAMES=${dashboard_names}"
+          "-DFILES=${dashboard_files}" -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  DEPENDS ${GRANSWEEP_DASHBOARD_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  COMMENT "Embedding the dashboard's pages and scripts"
+  VERBATIM)
+add_custom_target(gransweep_dashboard_embed DEPENDS ${GRANSWEEP_DASHBOARD_EMBED})
+target_sources(gransweep_runner PRIVATE serve_api.cpp serve_run_dir.cpp)
+target_sources(dem-sweep PRIVATE serve_command.cpp serve_http.cpp)
+add_dependencies(dem-sweep gransweep_dashboard_embed)
+target_include_directories(dem-sweep PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(dem-sweep PRIVATE PkgConfig::HTTPLIB)

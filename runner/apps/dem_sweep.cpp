@@ -5,6 +5,7 @@
 //   dem-sweep query --db FILE [--campaign ID] [--where COND] [--columns a,b,c]
 //                   [--format table|csv|json]      (runner/query_command.hpp)
 //   dem-sweep run|retry|cancel --db FILE ...        (runner/executor_command.hpp)
+//   dem-sweep serve --db FILE [--port P] [--host H] (runner/serve_command.hpp)
 //
 // Exit codes: 0 done, 2 invalid input (the spec, the options, a missing database), 1
 // anything else (e.g. a damaged, foreign or read-only database); run adds 75 (the
@@ -30,6 +31,7 @@
 #include "precision.hpp"
 #include "query_command.hpp"
 #include "results_view.hpp"
+#include "serve_command.hpp"
 #include "slurm_executor.hpp"
 #include "sweep_spec.hpp"
 
@@ -207,6 +209,7 @@ int main(int argc, char** argv) {
 
   add_query_command(app);
   add_run_commands(app);  // run, retry, cancel (runner/executor_command.hpp)
+  add_serve_command(app);
 
   // "dem-sweep help" is what many tools take for --help.
   if (argc == 2 && std::string(argv[1]) == "help") {

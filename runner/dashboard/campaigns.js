@@ -1,0 +1,28 @@
+// The campaigns page: every campaign with its progress, core time and ETA, polled.
+'use strict';
+
+async function loadCampaigns() {
+  const campaigns = await gs.getJson('/api/campaigns');
+  const body = gs.clear(document.querySelector('#campaigns tbody'));
+  for (const c of campaigns) {
+    const link = gs.el('a', { href: '/campaign?id=' + encodeURIComponent(c.id) }, c.name);
+    const row = gs.el('tr', { 'data-id': c.id },
+      gs.el('td', { class: 'num' }, String(c.id)),
+      gs.el('td', { class: 'name' }, link),
+      gs.el('td', {}, c.created),
+      gs.el('td', { class: 'num', 'data-field': 'jobs' }, String(c.jobs)),
+      gs.el('td', {}, gs.progressBar(c.states, c.jobs)));
+    for (const s of ['done', 'running', 'pending', 'failed']) {
+      row.appendChild(gs.el('td', { class: 'num', 'data-field': s }, String(c.states[s])));
+    }
+    row.appendChild(gs.el('td', { class: 'num', 'data-field': 'core_seconds',
+                                  title: gs.num(c.core_seconds) + ' core-s' }, gs.duration(c.core_seconds)));
+    row.appendChild(gs.el('td', { class: 'num', 'data-field': 'eta' },
+                          c.eta_seconds === null ? '' : gs.duration(c.eta_seconds)));
+    body.appendChild(row);
+  }
+  if (campaigns.length === 0) gs.message('no campaigns yet (dem-sweep submit adds one)');
+  document.body.setAttribute('data-loaded', 'true');
+}
+
+gs.poll(loadCampaigns, 5000);
