@@ -59,7 +59,10 @@ std::string host_name(const std::string& header) {
 }
 
 void send_json(httplib::Response& res, const Json& body) {
-  res.set_content(body.dump(-1, ' ', false, Json::error_handler_t::replace), "application/json");
+  // With a charset, cpp-httplib does not compress it: brotli at its default quality takes
+  // seconds for the 4 MB of a 10,000-job table, far longer than sending it.
+  res.set_content(body.dump(-1, ' ', false, Json::error_handler_t::replace),
+                  "application/json; charset=utf-8");
 }
 
 void send_error(httplib::Response& res, int status, const std::string& message) {

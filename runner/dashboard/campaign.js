@@ -4,6 +4,7 @@
 
 const STATISTICS = ['mu_s', 'mu_e', 'mu_d', 'mu_stored'];
 const SEED = 'specimen.seed';
+const MAX_ROWS = 500;  // table rows drawn: 10,000 take seconds to lay out
 const view = { campaign: null, points: null, jobs: null, sortKey: 'hash', sortDir: 1 };
 const id = gs.param('id');
 
@@ -117,7 +118,7 @@ function renderJobs() {
     .sort((a, b) => view.sortDir * compare(sortCol.value(a), sortCol.value(b)));
   const body = document.querySelector('#jobs tbody');
   const fresh = document.createElement('tbody');
-  for (const j of shown) {
+  for (const j of shown.slice(0, MAX_ROWS)) {
     const tr = gs.el('tr', { 'data-hash': j.hash, 'data-state': j.state });
     for (const c of columns) {
       const v = c.value(j);
@@ -133,7 +134,8 @@ function renderJobs() {
     fresh.appendChild(tr);
   }
   body.replaceWith(fresh);
-  document.getElementById('jobs-shown').textContent = shown.length + ' of ' + view.jobs.jobs.length + ' jobs';
+  document.getElementById('jobs-shown').textContent = shown.length + ' of ' + view.jobs.jobs.length + ' jobs' +
+    (shown.length > MAX_ROWS ? ' (the first ' + MAX_ROWS + ' drawn: filter or sort to see others)' : '');
 }
 
 function renderFailures() {

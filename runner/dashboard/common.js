@@ -63,9 +63,12 @@ gs.stamp = function () {
   if (u) u.textContent = 'updated ' + new Date().toLocaleTimeString();
 };
 
-// Calls load() now and every period ms (the database is read afresh by each request).
+// Calls load() now and again period ms after each load ends (never two at once), or
+// three times as long as the last load took on a large campaign. The database is read
+// afresh by each request.
 gs.poll = function (load, period) {
   const run = async () => {
+    const start = performance.now();
     try {
       gs.message('');
       await load();
@@ -73,9 +76,10 @@ gs.poll = function (load, period) {
     } catch (e) {
       gs.message('cannot read: ' + e.message);
     }
+    const took = performance.now() - start;
+    window.setTimeout(run, Math.max(period || 5000, 3 * took));
   };
   run();
-  window.setInterval(run, period || 5000);
 };
 
 gs.STATES = ['done', 'running', 'pending', 'failed', 'cancelled'];
