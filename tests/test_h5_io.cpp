@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -305,6 +306,24 @@ TEST_F(H5IoTest, SeriesIsReadableByH5dump) {
   std::vector<SeriesColumn> ragged = columns;
   ragged[1].values.pop_back();
   EXPECT_THROW(write_series(path("ragged.h5"), ragged, attrs), std::invalid_argument);
+}
+
+TEST_F(H5IoTest, SeriesReadsBackWhatWasWritten) {
+  const std::vector<SeriesColumn> columns = {
+      {"strain", "1", "shear strain", {0.0, 0.005, 0.01}},
+      {"mu_s", "1", "slip friction", {0.1, std::nan(""), 0.3}}};
+  const std::string file = path("series.h5");
+  write_series(file, columns, json{{"steps", 1200}});
+  const std::vector<SeriesColumn> back = read_series(file);  // name order
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].name, "mu_s");
+  EXPECT_EQ(back[0].description, "slip friction");
+  EXPECT_EQ(back[0].values[0], 0.1);
+  EXPECT_TRUE(std::isnan(back[0].values[1]));
+  EXPECT_EQ(back[1].name, "strain");
+  EXPECT_EQ(back[1].unit, "1");
+  EXPECT_EQ(back[1].values, columns[0].values);
+  EXPECT_THROW(read_series(path("missing.h5")), std::runtime_error);
 }
 
 TEST_F(H5IoTest, SnapshotHasH5AndXdmfSidecar) {

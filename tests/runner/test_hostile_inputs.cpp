@@ -3,6 +3,7 @@
 // leaves the database as it was (or uncreated).
 #include <gtest/gtest.h>
 #include <sqlite3.h>
+#include <sys/stat.h>
 
 #include <random>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "campaign_db.hpp"
 #include "runner_test_support.hpp"
+#include "serve_run_dir.hpp"
 
 namespace {
 
@@ -321,6 +323,40 @@ TEST(HostileInputs, RelabelledDatabaseIsUpgradedIdempotently) {
               columns);
     EXPECT_EQ(db.scalar("SELECT count(*) FROM jobs WHERE role = 'run'"), 3);
   }
+}
+
+// dem-sweep serve shows a run directory's files only from <db>.runs/<hash> itself, and
+// only its regular files: not a stored run_dir elsewhere, not a symlinked run dir, not a
+// symlink, FIFO or directory inside it.
+TEST(HostileInputs, ServedRunDirsAreTheRunnersOwnAndHoldOnlyRegularFiles) {
+  using namespace gransweep::runner;
+  ScratchDir dir;
+  const std::string db = (dir / "c.db").string();
+  const std::string hash(64, 'a'), other(64, 'b'), third(64, 'c');
+  fs::create_directories(dir / "c.db.runs" / hash);
+  write_file(dir / "c.db.runs" / hash / "summary.json", "{}");
+  write_file(dir / "secret.txt", "secret");
+  fs::create_symlink(dir / "secret.txt", dir / "c.db.runs" / hash / "link.txt");
+  ASSERT_EQ(::mkfifo((dir / "c.db.runs" / hash / "fifo.log").c_str(), 0600), 0);
+  fs::create_directories(dir / "c.db.runs" / hash / "sub");
+  fs::create_directories(dir / "elsewhere");
+  fs::create_directory_symlink(dir / "elsewhere", dir / "c.db.runs" / other);
+
+  const auto served = served_run_dir(db, hash, "c.db.runs/" + hash);
+  ASSERT_TRUE(served);
+  const auto files = servable_files(*served);
+  ASSERT_EQ(files.size(), 1u);
+  EXPECT_EQ(files[0].name, "summary.json");
+  EXPECT_EQ(files[0].bytes, 2u);
+  EXPECT_TRUE(is_servable_file(*served, "summary.json"));
+  for (const char* name : {"link.txt", "fifo.log", "sub", "..", ".", "../secret.txt", ""})
+    EXPECT_FALSE(is_servable_file(*served, name)) << name;
+
+  EXPECT_FALSE(served_run_dir(db, other, "c.db.runs/" + other));         // a symlink
+  EXPECT_FALSE(served_run_dir(db, hash, "c.db.runs/" + hash + "/.."));   // not <hash>
+  EXPECT_FALSE(served_run_dir(db, hash, (dir / "elsewhere").string()));  // stored elsewhere
+  EXPECT_FALSE(served_run_dir(db, third, "c.db.runs/" + third));         // missing
+  EXPECT_FALSE(served_run_dir(db, "../" + hash, "c.db.runs/../" + hash));
 }
 
 }  // namespace
