@@ -133,7 +133,14 @@ Json api_campaigns(const std::string& db_path) {
   const auto core = core_seconds(db.handle(), std::nullopt);
   const auto wall = mean_wall_seconds(db.handle());
   Json out = Json::array();
-  for (const CampaignStatus& s : db.status(0)) out.push_back(campaign_summary(s, core, wall));
+  Statement spec(db.handle(), "SELECT spec_json FROM campaigns WHERE id = ?");
+  for (const CampaignStatus& s : db.status(0)) {
+    Json c = campaign_summary(s, core, wall);
+    spec.bind(1, s.id);
+    c["spec"] = spec.step() ? parsed(spec.column_text(0)) : Json(nullptr);
+    spec.reset();
+    out.push_back(std::move(c));
+  }
   return out;
 }
 
