@@ -31,6 +31,7 @@
 #include "disk_reserve.hpp"
 #include "gransweep/exit_codes.hpp"
 #include "gransweep/message_text.hpp"
+#include "gransweep/progress_file.hpp"
 #include "gransweep/run_dir_names.hpp"
 #include "gransweep/summary.hpp"
 #include "ingest.hpp"
@@ -281,10 +282,8 @@ class Runner {
   // is in a phase of known length (shear, cyclic, free); nullopt otherwise or unreadable.
   static std::optional<double> worker_seconds_left(const fs::path& run_dir) {
     try {
-      const nlohmann::json p =
-          nlohmann::json::parse(read_run_dir_file(run_dir / gransweep::run_dir::kProgress, 4096));
-      if (p.value("total_steps", 0.0) > 0 && p["eta_seconds"].is_number())
-        return p["eta_seconds"].get<double>();
+      return progress_seconds_left(
+          nlohmann::json::parse(read_run_dir_file(run_dir / gransweep::run_dir::kProgress, 4096)));
     } catch (const std::exception&) {
     }
     return std::nullopt;

@@ -53,13 +53,14 @@ Scene prepare_continuation(const std::string& dir, const ContinueTarget& target)
     throw InvalidInput({"--continue: " + echoed(dir) + " holds no " + run_dir::kScene +
                         " (give the run directory of a shear run)"});
   const std::string text = read_regular_file(scene_path, {kMaxSceneFileBytes});
-  const Scene scene = load_scene_file(scene_path);
+  const std::string scene_dir = fs::absolute(dir).string();  // as load_scene_file resolves
+  const Scene scene = load_scene_text(text, scene_dir);
   if (scene.kind != SceneKind::kSimpleShear)
     throw InvalidInput({"--continue: " + echoed(dir) + " holds a " +
                         std::string(to_string(scene.kind)) +
                         " scene; only simple_shear runs go on"});
   const nlohmann::json json = extended_scene(parse_json_input(text), scene, target);
-  const Scene extended = load_scene_text(json.dump(), fs::absolute(dir).string());
+  const Scene extended = load_scene_text(json.dump(), scene_dir);
 
   const std::string summary = run_dir::in(dir, run_dir::kSummary);
   const std::string checkpoint = run_dir::in(dir, run_dir::kCheckpoint);

@@ -19,6 +19,13 @@ nlohmann::json progress_json(const Progress& p, double phase_steps, double phase
           {"total_steps", p.total_steps},  {"steps_per_second", rate}, {"eta_seconds", eta}};
 }
 
+std::optional<double> progress_seconds_left(const nlohmann::json& progress) {
+  if (!progress.is_object() || progress.value("total_steps", 0.0) <= 0 ||
+      !progress.contains("eta_seconds") || !progress["eta_seconds"].is_number())
+    return std::nullopt;
+  return progress["eta_seconds"].get<double>();
+}
+
 ProgressFile::ProgressFile(std::string path, double interval_s, Clock now)
     : path_(std::move(path)), interval_(interval_s), now_(std::move(now)) {}
 

@@ -185,17 +185,16 @@ class Database:
     def submit(self, spec, rerun_stale=False):
         """dem-sweep submit: spec is a path or a dict (a spec as JSON). Returns what it
         printed. Raises CliError (e.g. exit_code 2, invalid input, naming the field)."""
-        args = [cli.find_program("dem-sweep", self._dem_sweep), "submit"]
-        if isinstance(spec, dict):
-            with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
-                json.dump(spec, f)
-            try:
-                return cli.call(args + [f.name, "--db", self.path] +
-                                (["--rerun-stale"] if rerun_stale else []))
-            finally:
-                os.unlink(f.name)
-        return cli.call(args + [builtins.str(spec), "--db", self.path] +
-                        (["--rerun-stale"] if rerun_stale else []))
+        options = ["--db", self.path] + (["--rerun-stale"] if rerun_stale else [])
+        program = cli.find_program("dem-sweep", self._dem_sweep)
+        if not isinstance(spec, dict):
+            return cli.call([program, "submit", builtins.str(spec)] + options)
+        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+            json.dump(spec, f)
+        try:
+            return cli.call([program, "submit", f.name] + options)
+        finally:
+            os.unlink(f.name)
 
     def run(self, workers=None, threads=None, campaign=None, quiet=True, check=True,
             dem_run=None):

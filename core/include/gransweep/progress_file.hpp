@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "gransweep/progress.hpp"
@@ -17,6 +18,10 @@ namespace gransweep {
 // The file's content for a report: the phase's rate since it started, and the seconds
 // the phase has left when its total is known (shear, cyclic, free) and the rate measured.
 nlohmann::json progress_json(const Progress& p, double phase_steps, double phase_seconds);
+
+// A job's seconds to go from such a file's content, when its phase has a known length
+// and a measured rate; nullopt otherwise (a runner's ETA then falls back on job times).
+std::optional<double> progress_seconds_left(const nlohmann::json& progress);
 
 class ProgressFile {
  public:
