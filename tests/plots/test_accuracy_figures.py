@@ -124,6 +124,13 @@ class AccuracyFigures(unittest.TestCase):
                                      self.path("b.png"))
         self.check_readable(fig)
 
+    def test_collision_check_sees_colliding_tick_labels(self):
+        fig, ax = figures.plt.subplots(figsize=(1.2, 1))
+        ax.set_xticks([1, 1.01], ["first label", "second label"])
+        ax.set_xlim(0, 2)
+        fig.canvas.draw()
+        self.assertEqual(figures.overlapping_texts(fig), [("first label", "second label")])
+
     def test_every_caption_says_what_its_bars_are(self):
         for name in figures.CAPTIONS:
             _, _, text = figures.caption(name, sem2=0.01)
