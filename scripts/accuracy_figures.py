@@ -231,20 +231,15 @@ def preparation_figure(columns, reference, path):
 
 
 def plotted_range(points):
-    """(lo, hi) of the deviations to draw, leaving out a point far beyond all others (more
-    than 4x the largest |d| + 2 sigma of the rest), which is marked at the edge instead."""
-    spans = sorted(points, key=lambda p: abs(p[0]))
-    kept = list(spans)
-    while len(kept) > 2:
-        d, s = kept[-1]
-        rest = max(abs(a) + 2 * b for a, b in kept[:-1])
-        if abs(d) > 4 * rest:
-            kept.pop()
-        else:
-            break
+    """(lo, hi) of the deviations (d, sigma) to draw, leaving out the one point far beyond
+    all others (|d| more than 4x the largest |d| + 2 sigma of the rest), which is marked at
+    the edge instead."""
+    kept = sorted(points, key=lambda p: abs(p[0]))
+    if len(kept) > 2 and abs(kept[-1][0]) > 4 * max(abs(a) + 2 * b for a, b in kept[:-1]):
+        kept.pop()
     lo = min(a - 2 * b for a, b in kept)
     hi = max(a + 2 * b for a, b in kept)
-    pad = 0.1 * (hi - lo)
+    pad = 0.1 * (hi - lo) or 1e-3
     return lo - pad, hi + pad
 
 
@@ -279,7 +274,10 @@ def velocity_figure(series, path):
                                 xytext=(-28, -12 if d > hi else 6), fontsize=8)
         ax.axhline(0, color="k", lw=0.6)
         ax.set_ylabel(change_label(m))
-    axs[0][0].legend(fontsize=8, title="time-step safety factor, servo gain", title_fontsize=8)
+    handles, labels = axs[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=9,
+               title=f"{describe('/numerics/dt_safety')[0]}, {describe('/numerics/servo_gain')[0]}",
+               title_fontsize=9)
     axs[1][0].axhline(0, color="k", lw=0.6)
     axs[1][0].set_ylabel("normal stress against its target (%)")
     axs[1][1].set_yscale("log")
@@ -291,7 +289,7 @@ def velocity_figure(series, path):
         ax.grid(alpha=0.3)
     for ax in axs[1]:
         ax.set_xlabel(label("inertial_number"))
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     save(fig, path)
     return fig
 
