@@ -54,8 +54,7 @@ CAPTIONS = {
         "the same settings on one shared specimen. Deviation from the most accurate setting of "
         "the column. Capped bars: 2 sigma of the sems, sqrt(sem_a^2 + sem_b^2); light bars "
         "(own preparations only): 2 sigma with the specimen-to-specimen scatter of both "
-        "specimens added (from the seed checks). The own-preparation deviations are specimen "
-        "realisations: they lie within the light bars and vanish on the shared specimen."),
+        "specimens added (from the seed checks)."),
     "velocity": (
         "accuracy-velocity.png",
         "How fast can a run shear, and with which servo gain?",
@@ -80,7 +79,8 @@ CAPTIONS = {
         "Is the energy balance second order in the time step?",
         "Energy balance error (the largest residual of the ledger, relative) of single runs "
         "against the time-step safety factor; no error bars (one run per point). The dashed "
-        "line has slope 2 through the damped reference runs."),
+        "line has slope 2 through the damped runs on the shared specimen. The rolling friction 0 "
+        "runs keep the twisting friction 0.4 (`sweeps/accuracy-balance.json` varies mu_r only)."),
 }
 
 
@@ -185,7 +185,8 @@ def numerics_figure(columns, reference, path):
             axs[0][c].legend(fontsize=8, loc="best")
     for i, m in enumerate(MEASURES):
         axs[i][0].set_ylabel(change_label(m))
-        lim = max(max(abs(a) for a in ax.get_ylim()) for ax in axs[i])
+        lim = 1.15 * max(abs(r["d_" + m]) + 2 * (r["p_" + m] or 0.0)
+                         for _, _, series in columns for _, pts in series for r in pts) or 1e-3
         for ax in axs[i]:
             ax.set_ylim(-lim, lim)
     axs[3][0].set_ylabel(COST_LABEL)
