@@ -43,8 +43,8 @@ CAPTIONS = {
         "from the most accurate setting of the column (the point at zero); the bars are 2 sigma "
         "of the *paired* noise, the standard error of the mean difference of the two runs on "
         "this one specimen. They hold no specimen-to-specimen scatter, which is the same for "
-        "every setting here; the 2 sigma of the runs' own sems would be about {sem2:.3f} and is "
-        "not drawn. Bottom row: the cost. The dotted line is the default of the ready scenes."),
+        "every setting here; 2 sigma of the runs' combined sems, sqrt(sem_a^2 + sem_b^2), would "
+        "be about {sem2:.3f} in mu_s and is not drawn. Bottom row: the cost. The dotted line is the default of the ready scenes."),
     "preparation": (
         "accuracy-preparation.png",
         "Does a setting compared on a specimen of its own preparation show a bias that is not "
