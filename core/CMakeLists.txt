@@ -57,6 +57,7 @@ add_library(gransweep_core
   src/series_file.cpp
   src/snapshot_file.cpp
   src/specimen.cpp
+  src/specimen_tiling.cpp
   src/shear_series.cpp
   src/shear_run.cpp
   src/continue_run.cpp

@@ -26,6 +26,7 @@ add_executable(gransweep_tests
   test_gravity.cpp
   test_blocking_error.cpp
   test_mser.cpp
+  test_specimen_tiling.cpp
 )
 # gransweep_hdf5: test_h5_io.cpp and test_shear.cpp open HDF5 files themselves.
 target_link_libraries(gransweep_tests PRIVATE gransweep_core gransweep_hdf5 Boost::headers
