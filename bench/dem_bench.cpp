@@ -1,9 +1,12 @@
 // dem-bench: whole-run benchmark of the kernel on a sheared specimen.
 //
 //   dem-bench [--scene FILE] [--threads N] [--steps K] [--repeats R] [--effects]
+//             [--tile NX,NZ]
 //
 // Prepares the scene's specimen once (cached under the build tree), then shears it for K
-// timed steps, R times, and reports the median. --effects also times the scene with each
+// timed steps, R times, and reports the median. --tile shears NX x NZ copies of it side
+// by side in x and z (specimen_tiling.hpp) instead, e.g. 8,8 for 1.12e6 spheres of the
+// paper base case. --effects also times the scene with each
 // effect switched off, interleaved with the full scene, and prints each effect's cost.
 // The last stdout line is one JSON object with the figures.
 #include <omp.h>
@@ -11,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -23,6 +27,8 @@
 #include "gransweep/contact_models/registry.hpp"
 #include "gransweep/errors.hpp"
 #include "gransweep/exit_codes.hpp"
+#include "gransweep/specimen_tiling.hpp"
+#include "gransweep/state_file.hpp"
 #include "gransweep/summary.hpp"
 #include "shear_bench.hpp"
 
@@ -132,6 +138,7 @@ int main(int argc, char** argv) {
   int threads = 1, repeats = 3;
   std::uint64_t steps = 1000, warmup = 100;
   bool effects = false, phases = false;
+  std::vector<int> tile{1, 1};
   app.add_option("--scene", scene_file, "simple_shear scene (default: the paper base case)");
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 256));
   app.add_option("--steps", steps, "timed shear steps per repeat")->check(CLI::Range(1, 100000000));
@@ -140,6 +147,10 @@ int main(int argc, char** argv) {
   app.add_option("--cache", cache_dir, "directory of cached specimens");
   app.add_flag("--effects", effects, "also time each effect switched off (effect-cost table)");
   app.add_flag("--phases", phases, "time each phase of the step");
+  app.add_option("--tile", tile, "shear NX x NZ copies of the specimen, side by side in x and z")
+      ->delimiter(',')
+      ->expected(2)
+      ->check(CLI::Range(1, 1024));
   app.set_version_flag("--version", version_line("dem-bench"));
   try {
     app.parse(argc, argv);
@@ -154,7 +165,7 @@ int main(int argc, char** argv) {
     const Scene scene = load_scene_file(scene_file);
     if (scene.kind != gransweep::SceneKind::kSimpleShear)
       throw std::runtime_error("dem-bench needs a simple_shear scene");
-    const CachedSpecimen specimen = cached_specimen(scene, scene_file, cache_dir);
+    CachedSpecimen specimen = cached_specimen(scene, scene_file, cache_dir);
     std::printf("specimen: %s (%zu particles), %s, loaded in %.2f s\n", specimen.path.c_str(),
                 specimen.state.particles.size(),
                 specimen.from_cache ? "from cache" : "prepared now", specimen.load_seconds);
@@ -162,6 +173,28 @@ int main(int argc, char** argv) {
 
     std::vector<Variant> variants = effect_variants();
     if (!effects) variants.resize(1);
+    std::vector<SystemConfig> configs;
+    for (const Variant& v : variants) {
+      Scene s = scene;
+      ShearBenchOptions o;
+      v.apply(s, o);
+      configs.push_back(shear_config(s, specimen.state));
+    }
+    // Each repeat gets its specimen afresh from the file and hands it over to the System,
+    // so the process holds one copy of the state, as dem-run does (its peak memory is the
+    // kernel's, plus the original when tiled).
+    const TileCounts tiles{tile[0], 1, tile[1]};
+    const std::size_t base_particles = specimen.state.particles.size();
+    specimen.state = SystemState{};
+    double tile_seconds = 0;
+    auto fresh_specimen = [&] {
+      SystemState s = read_specimen(specimen.path).state;
+      if (tiles == TileCounts{1, 1, 1}) return s;
+      const auto t0 = std::chrono::steady_clock::now();
+      SystemState tiled = tile_specimen(s, tiles);
+      tile_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return tiled;
+    };
     std::vector<std::vector<ShearBenchResult>> runs(variants.size());
     for (int r = 0; r < repeats; ++r) {
       for (std::size_t v = 0; v < variants.size(); ++v) {
@@ -171,7 +204,7 @@ int main(int argc, char** argv) {
         o.warmup_steps = warmup;
         o.phase_timing = phases;
         variants[v].apply(s, o);
-        runs[v].push_back(shear_steps(s, specimen.state, shear_config(s, specimen.state), o));
+        runs[v].push_back(shear_steps(s, fresh_specimen(), configs[v], o));
         std::fprintf(stderr, "  repeat %d %-36s %.3e particle-steps/s\n", r + 1,
                      variants[v].name.c_str(), runs[v].back().particle_steps_per_second);
       }
@@ -210,7 +243,10 @@ int main(int argc, char** argv) {
                           {"energy_balance_error", last.energy_balance_error},
                           {"specimen_from_cache", specimen.from_cache},
                           {"prepare_seconds", specimen.prepare_seconds},
-                          {"specimen_load_seconds", specimen.load_seconds}};
+                          {"specimen_load_seconds", specimen.load_seconds},
+                          {"tile", {tiles[0], tiles[2]}},
+                          {"base_particles", base_particles},
+                          {"tile_seconds", tile_seconds}};
     nlohmann::json all = nlohmann::json::array(), all_cpu = nlohmann::json::array();
     std::vector<double> cpu_rates;
     for (const auto& x : runs[0]) {

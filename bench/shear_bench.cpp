@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <utility>
 
 #include "gransweep/free_run.hpp"
 #include "gransweep/specimen.hpp"
@@ -25,11 +26,11 @@ SystemConfig shear_config(const Scene& scene, const SystemState& specimen) {
   return SystemConfig{dt, scene.numerics.skin * r_min, scene.numerics.max_overlap};
 }
 
-ShearBenchResult shear_steps(const Scene& scene, const SystemState& specimen,
-                             const SystemConfig& config, const ShearBenchOptions& options) {
+ShearBenchResult shear_steps(const Scene& scene, SystemState specimen, const SystemConfig& config,
+                             const ShearBenchOptions& options) {
   SystemConfig with_effects = config;
   with_effects.energy_ledger = options.energy_ledger;
-  System sys(specimen, scene.contact, with_effects);
+  System sys(std::move(specimen), scene.contact, with_effects);
   sys.set_gravity(options.gravity);
   sys.restart_phase();
   const Box& box = sys.box();

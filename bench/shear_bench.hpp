@@ -34,8 +34,9 @@ struct ShearBenchResult {
   StepPhaseTimes phases;
 };
 
-ShearBenchResult shear_steps(const Scene& scene, const SystemState& specimen,
-                             const SystemConfig& config, const ShearBenchOptions& options);
+// The System takes the specimen over (no copy of it stays behind).
+ShearBenchResult shear_steps(const Scene& scene, SystemState specimen, const SystemConfig& config,
+                             const ShearBenchOptions& options);
 
 // The shear run's SystemConfig for this scene (dt as a run resolves it, skin, bound).
 SystemConfig shear_config(const Scene& scene, const SystemState& specimen);
