@@ -18,9 +18,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "bench_specimen.hpp"
@@ -43,10 +45,17 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// The process's peak resident set, VmHWM of /proc/self/status (KiB). Not getrusage's
+// ru_maxrss: Linux carries that over exec, so a dem-bench started by a large parent (a
+// Python script) would report the parent's peak when it is the larger.
 double peak_rss_mb() {
-  rusage u{};
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  }
+  rusage u{};  // no /proc: the inherited figure is better than none
   getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
 }
 
 // One line of the effect table: how the scene is changed to leave the effect out.
