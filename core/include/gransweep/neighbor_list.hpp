@@ -29,10 +29,13 @@ class NeighbourOverflow : public std::runtime_error {
   std::int64_t particle_;
 };
 
-struct Contact {
+// One record is two cache lines, aligned to them: the contact loop prefetches exactly
+// the two lines a touching pair reads and writes (unaligned, a record straddled three).
+struct alignas(64) Contact {
   std::int32_t i, j;  // particle indices, i < j; i is "A", j is "B"
   ContactState state;
 };
+static_assert(sizeof(Contact) == 128, "a contact record is two cache lines");
 
 class NeighborList {
  public:
