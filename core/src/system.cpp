@@ -159,6 +159,7 @@ void System::step() {
   StepPhaseTimes& times = phase_times_;
   const double idle_before = timing_ ? shares_.idle_seconds() : 0.0;
   const bool moved_far = has_gravity_ ? kick_drift<true>(0.5 * dt) : kick_drift<false>(0.5 * dt);
+  packed_current_ = true;
   ++step_;
   clock.mark(times.integrate);
   if (moved_far) {
@@ -175,67 +176,63 @@ void System::step() {
   clock.mark(times.neighbor);
   evaluate_contacts(dt);
   clock.mark(times.contacts);
-  gather_loads();
-  clock.mark(times.gather);
-  if (local_damping_ > 0) apply_local_damping();
-  ledger_.work_in -= 0.5 * dt * (power_old + platen_power_sum());
+  const bool damping = local_damping_ > 0;
   if (has_gravity_) {
-    kick_measure<true>(0.5 * dt);
+    damping ? gather_kick_measure<true, true>(0.5 * dt)
+            : gather_kick_measure<true, false>(0.5 * dt);
   } else {
-    kick_measure<false>(0.5 * dt);
+    damping ? gather_kick_measure<false, true>(0.5 * dt)
+            : gather_kick_measure<false, false>(0.5 * dt);
   }
-  clock.mark(times.integrate);
+  // The platens are not kicked, so their f . v is the same after the pass as before it.
+  ledger_.work_in -= 0.5 * dt * (power_old + platen_power_sum());
+  clock.mark(times.gather);
   update_ledger(false);
   check_ledger_finite();
   clock.mark(times.ledger);
   if (timing_) times.thread_idle += shares_.idle_seconds() - idle_before;
 }
 
-void System::apply_local_damping() {
-  auto& P = particles_;
-  const double a = local_damping_;
-  for (const std::uint32_t p : members_[0]) {
-    for (int k = 0; k < 3; ++k) {
-      if (P.v[p][k] != 0) P.f[p][k] -= std::copysign(a * std::abs(P.f[p][k]), P.v[p][k]);
-      if (P.w[p][k] != 0) P.t[p][k] -= std::copysign(a * std::abs(P.t[p][k]), P.w[p][k]);
+namespace {
+
+// The B-side loads of a particle's contacts, summed in ascending contact order.
+template <class Load>
+struct BSideSum {
+  const std::uint32_t* offset;
+  const std::uint32_t* entries;
+  const std::uint8_t* touching;
+  const Load* b_loads;  // entry 0 is zero
+  std::uint32_t n_entries;
+
+  [[gnu::always_inline]] void add(std::int64_t p, Vec3& f, Vec3& t) const {
+    constexpr std::uint32_t kAhead = 16;
+    for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
+      // Only pairs in contact after this step hold a load; the others read the zero
+      // entry 0 (the contact loop writes no load for them). Touching and apart pairs
+      // alternate at random, so an index beats a branch here.
+      const std::uint32_t c = entries[e];
+      // The loads are spread over megabytes in contact order: fetch a few ahead.
+      if (e + kAhead < n_entries) {
+        const std::uint32_t later = entries[e + kAhead];
+        __builtin_prefetch(&b_loads[(1 + later) * touching[later]]);
+      }
+      const Load& b = b_loads[(1 + c) * touching[c]];
+      f += b.force;
+      t += b.torque;
     }
   }
-}
+};
+
+}  // namespace
 
 void System::gather_loads() {
   const auto n = static_cast<std::int64_t>(particles_.size());
-  const std::uint32_t n_entries = neighbors_.b_offset().back();
-  constexpr std::uint32_t kAhead = 16;
-  shares_.gather.run(chunk_count(n), n > kParallelMin, [&](std::int64_t first, std::int64_t end) {
-    // Plain pointers held in registers: through the captured containers the compiler
-    // reloads each array's address per particle (14 % more instructions, callgrind).
-    const std::uint32_t* const offset = neighbors_.b_offset().data();
-    const std::uint32_t* const entries = neighbors_.b_contacts().data();
-    const std::uint8_t* const touching = neighbors_.touching_flags().data();
-    const BSideLoad* const loads = b_loads_.data();
-    Vec3* const force = particles_.f.data();
-    Vec3* const torque = particles_.t.data();
-    const std::int64_t stop = std::min(n, end * kParticleChunk);
-    for (std::int64_t p = first * kParticleChunk; p < stop; ++p) {
-      Vec3 f = force[p], t = torque[p];
-      for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
-        // Only pairs in contact after this step hold a load; the others read the zero
-        // entry 0 (the contact loop writes no load for them). Touching and apart pairs
-        // alternate at random, so an index beats a branch here.
-        const std::uint32_t c = entries[e];
-        // The loads are spread over megabytes in contact order: fetch a few ahead.
-        if (e + kAhead < n_entries) {
-          const std::uint32_t later = entries[e + kAhead];
-          __builtin_prefetch(&loads[(1 + later) * touching[later]]);
-        }
-        const BSideLoad& b = loads[(1 + c) * touching[c]];
-        f += b.force;
-        t += b.torque;
-      }
-      force[p] = f;
-      torque[p] = t;
-    }
-  });
+  const BSideSum<BSideLoad> b_side{neighbors_.b_offset().data(), neighbors_.b_contacts().data(),
+                                   neighbors_.touching_flags().data(), b_loads_.data(),
+                                   neighbors_.b_offset().back()};
+  Vec3* const force = particles_.f.data();
+  Vec3* const torque = particles_.t.data();
+  for (std::int64_t p = 0; p < n; ++p) b_side.add(p, force[p], torque[p]);
 }
 
 // What the kicks read and write of the particles, as plain pointers held in registers
@@ -244,7 +241,7 @@ void System::gather_loads() {
 struct System::KickArrays {
   Vec3 *x, *v, *w;
   const Vec3 *f, *t;
-  const double *m, *inv_m, *inertia, *inv_inertia;
+  const double *r, *m, *inv_m, *inertia, *inv_inertia;
   const std::uint8_t* group;
 
   KickArrays(Particles& P, const std::vector<std::uint8_t>& g)
@@ -253,6 +250,7 @@ struct System::KickArrays {
         w(P.w.data()),
         f(P.f.data()),
         t(P.t.data()),
+        r(P.r.data()),
         m(P.m.data()),
         inv_m(P.inv_m.data()),
         inertia(P.inertia.data()),
@@ -272,8 +270,12 @@ bool System::kick_drift(double half_dt) {
   const double limit2 = 0.25 * neighbors_.skin() * neighbors_.skin();
   std::atomic<bool> moved_far = !listed;
   const MinImage min_image(box_);
+  packed_position_.resize(particles_.size());
+  packed_motion_.resize(particles_.size());
   shares_.drift.run(chunk_count(n), n > kParallelMin, [&](std::int64_t first, std::int64_t end) {
     const KickArrays a(particles_, group_);
+    PackedPosition* const packed_x = packed_position_.data();
+    PackedMotion* const packed_v = packed_motion_.data();
     const Vec3* const x0 = x_build.data();
     const Box box = box_;
     bool moved = false;
@@ -293,6 +295,8 @@ bool System::kick_drift(double half_dt) {
         a.x[p] += dx;
         box.wrap(a.x[p]);
         if (listed && min_image(a.x[p] - x0[p]).squaredNorm() > limit2) moved = true;
+        packed_x[p] = {a.x[p], a.r[p]};
+        packed_v[p] = {a.v[p], a.m[p], a.w[p], 0.0};
       }
       if constexpr (kGravity) gravity_work_chunks_[ch] = work;
     }
@@ -304,26 +308,43 @@ bool System::kick_drift(double half_dt) {
   return moved_far.load();
 }
 
-template <bool kGravity>
-void System::kick_measure(double half_dt) {
+template <bool kGravity, bool kDamping>
+void System::gather_kick_measure(double half_dt) {
   const auto n = static_cast<std::int64_t>(particles_.size());
   const Vec3 dv_gravity = half_dt * gravity_;
+  const double alpha = local_damping_;
   kinetic_chunks_.assign(chunk_count(n), {0.0, 0.0});
   std::atomic<bool> bad = false;
-  shares_.measure.run(chunk_count(n), n > kParallelMin, [&](std::int64_t first, std::int64_t end) {
+  shares_.gather.run(chunk_count(n), n > kParallelMin, [&](std::int64_t first, std::int64_t end) {
     const KickArrays a(particles_, group_);
+    Vec3* const force = particles_.f.data();
+    Vec3* const torque = particles_.t.data();
+    const BSideSum<BSideLoad> b_side{neighbors_.b_offset().data(), neighbors_.b_contacts().data(),
+                                     neighbors_.touching_flags().data(), b_loads_.data(),
+                                     neighbors_.b_offset().back()};
     bool finite = true;
     for (std::int64_t ch = first; ch < end; ++ch) {
       double et = 0, er = 0;
       const std::int64_t stop = std::min(n, (ch + 1) * kParticleChunk);
       for (std::int64_t p = ch * kParticleChunk; p < stop; ++p) {
+        Vec3 f = force[p], t = torque[p];
+        b_side.add(p, f, t);
         if (a.group[p] == 0) {
-          a.v[p] += (half_dt * a.inv_m[p]) * a.f[p];
+          // Cundall's local damping: each component against its velocity component.
+          if constexpr (kDamping) {
+            for (int k = 0; k < 3; ++k) {
+              if (a.v[p][k] != 0) f[k] -= std::copysign(alpha * std::abs(f[k]), a.v[p][k]);
+              if (a.w[p][k] != 0) t[k] -= std::copysign(alpha * std::abs(t[k]), a.w[p][k]);
+            }
+          }
+          a.v[p] += (half_dt * a.inv_m[p]) * f;
           if constexpr (kGravity) a.v[p] += dv_gravity;
-          a.w[p] += (half_dt * a.inv_inertia[p]) * a.t[p];
+          a.w[p] += (half_dt * a.inv_inertia[p]) * t;
           et += a.m[p] * a.v[p].squaredNorm();  // platens are boundary, not system
           er += a.inertia[p] * a.w[p].squaredNorm();
         }
+        force[p] = f;
+        torque[p] = t;
         if (!std::isfinite(a.x[p].sum() + a.v[p].sum() + a.w[p].sum())) finite = false;
       }
       kinetic_chunks_[ch] = {0.5 * et, 0.5 * er};

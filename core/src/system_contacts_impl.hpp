@@ -235,14 +235,18 @@ void System::compute_contacts(double spring_dt) {
   // What the loop reads of a particle, in two packed arrays: the distance tests of all
   // listed pairs read only positions and radii (32 of 88 bytes, which stay in
   // cache); the law reads the motion of the pairs that touch.
-  packed_position_.resize(particles_.size());
-  packed_motion_.resize(particles_.size());
-  shares_.pack.run(n_chunks, n > kParallelMin, [&](std::int64_t first, std::int64_t end) {
-    for (std::int64_t p = first * kParticleChunk; p < std::min(n, end * kParticleChunk); ++p) {
-      packed_position_[p] = {P.x[p], P.r[p]};
-      packed_motion_[p] = {P.v[p], P.m[p], P.w[p], 0.0};
-    }
-  });
+  // In a step, kick_drift has written them already.
+  if (!packed_current_) {
+    packed_position_.resize(particles_.size());
+    packed_motion_.resize(particles_.size());
+    shares_.pack.run(n_chunks, n > kParallelMin, [&](std::int64_t first, std::int64_t end) {
+      for (std::int64_t p = first * kParticleChunk; p < std::min(n, end * kParticleChunk); ++p) {
+        packed_position_[p] = {P.x[p], P.r[p]};
+        packed_motion_[p] = {P.v[p], P.m[p], P.w[p], 0.0};
+      }
+    });
+  }
+  packed_current_ = false;
   const PackedPosition* X = packed_position_.data();
   const PackedMotion* V = packed_motion_.data();
   const std::uint32_t* partner = neighbors_.partners().data();

@@ -32,10 +32,10 @@ struct SystemConfig {
 
 // Wall time spent in each part of step() since timing was switched on (seconds).
 struct StepPhaseTimes {
-  double integrate = 0;  // kicks, drift, platen power, finiteness check
+  double integrate = 0;  // first half kick, drift, packing, platen power
   double neighbor = 0;   // rebuild test and rebuilds
   double contacts = 0;   // the contact law over the pair list
-  double gather = 0;     // summing contact loads per particle
+  double gather = 0;     // summing B-side loads per particle, with the second half kick
   double ledger = 0;     // kinetic energy and ledger sums
   // Thread-seconds spent waiting at the ends of parallel loops for the busiest thread.
   double thread_idle = 0;
@@ -138,16 +138,19 @@ class System {
   template <class Fx, bool kVirial>
   void compute_contacts(double spring_dt);
   void evaluate_contacts(double spring_dt);
-  void gather_loads();
-  // The per-particle work of a step, in two passes (parallel regions) instead of one per
-  // task: a busy machine makes every region's barrier expensive.
-  // First: half kick, drift, gravity work; returns whether the list must be rebuilt.
+  void gather_loads();  // B-side loads into f and t, without a kick (phase starts)
+  // The per-particle work of a step, in two passes (parallel regions), each reading a
+  // particle's arrays once: at 17,500 spheres a step streams more than the cache holds,
+  // so every extra pass over the particles costs its bytes again from memory.
+  // First: half kick, drift, gravity work, and the packed copies the contact loop reads;
+  // returns whether the list must be rebuilt.
   struct KickArrays;
   template <bool kGravity>
   bool kick_drift(double half_dt);
-  // Second: half kick, finiteness check, kinetic energy (into kinetic_chunks_).
-  template <bool kGravity>
-  void kick_measure(double half_dt);
+  // Second: B-side loads, local damping, half kick, finiteness check, kinetic energy
+  // (into kinetic_chunks_).
+  template <bool kGravity, bool kDamping>
+  void gather_kick_measure(double half_dt);
   void measure_kinetic();  // kinetic_chunks_ without a kick (phase starts)
   void update_ledger(bool initial);
   [[noreturn]] void report_non_finite() const;
@@ -156,7 +159,6 @@ class System {
   // A ledger that overflowed (a speed whose square is beyond double precision) is a
   // numerical failure naming the fastest particle.
   void check_ledger_finite() const;
-  void apply_local_damping();
   void index_groups();
   void select_kernel();
   double platen_power_sum() const;  // sum over platen particles of f . v
@@ -199,6 +201,9 @@ class System {
                 offsetof(PackedMotion, unused) == 56);
   std::vector<PackedPosition> packed_position_;
   std::vector<PackedMotion> packed_motion_;
+  // The packed copies hold the current particles: step() sets it after kick_drift wrote
+  // them, and the contact loop clears it (any other caller packs first).
+  bool packed_current_ = false;
   bool track_virial_ = false;
   bool virial_in_chunks_ = false;  // the last contact loop summed the virial
   std::uint64_t step_ = 0;
@@ -224,10 +229,10 @@ class System {
   std::vector<ChunkSums> chunks_;
   // Each thread's particle chunks in each parallel loop of the step.
   struct LoopShares {
-    ChunkShares pack, contacts, gather, drift, measure;
+    ChunkShares pack, contacts, gather, drift;
     double idle_seconds() const {
       return pack.idle_seconds() + contacts.idle_seconds() + gather.idle_seconds() +
-             drift.idle_seconds() + measure.idle_seconds();
+             drift.idle_seconds();
     }
   } shares_;
 };
