@@ -89,6 +89,7 @@ if(NOT GRANSWEEP_GIT_DESCRIBE)
 endif()
 
 add_subdirectory(schemas)
+add_subdirectory(contract)
 add_subdirectory(core)
 add_subdirectory(runner)
 add_subdirectory(python)

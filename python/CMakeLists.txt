@@ -37,8 +37,8 @@ function(python_entries out header pattern)
   set(${out} "${entries}" PARENT_SCOPE)
 endfunction()
 
-set(names_header ${CMAKE_SOURCE_DIR}/core/include/gransweep/run_dir_names.hpp)
-set(codes_header ${CMAKE_SOURCE_DIR}/core/include/gransweep/exit_codes.hpp)
+set(names_header ${CMAKE_SOURCE_DIR}/contract/include/gransweep/run_dir_names.hpp)
+set(codes_header ${CMAKE_SOURCE_DIR}/contract/include/gransweep/exit_codes.hpp)
 python_entries(GRANSWEEP_RUN_DIR_NAMES ${names_header}
                "inline constexpr const char\\* (k[A-Za-z]+) = (\"[^\"]*\")")
 python_entries(GRANSWEEP_EXIT_CODES ${codes_header} "constexpr int (k[A-Za-z]+) = ([0-9]+)")

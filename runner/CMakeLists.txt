@@ -1,6 +1,7 @@
-#The campaign service : sweep specs, the SQLite campaign database and dem - sweep.
-#It talks to the kernel only through the scene loader(validation, defaults) here and,
-#later, through dem - run's command line and run directories.
+# The campaign service: sweep specs, the SQLite campaign database and dem-sweep. It meets
+# the kernel only through the contract (contract/: scene parsing and identity, run-dir
+# names, exit codes) and dem-run's command line and run directories, and links no kernel
+# (ctest RunnerLinksNoKernel).
 find_package(SQLite3 REQUIRED)
 
 #The sweep schema and the database schema are embedded, so dem - sweep validates with and
@@ -28,11 +29,8 @@ add_library(gransweep_runner
 )
 add_dependencies(gransweep_runner gransweep_runner_embed)
 target_include_directories(gransweep_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(gransweep_runner PUBLIC gransweep_core SQLite::SQLite3)
-target_compile_definitions(gransweep_runner PRIVATE
-  GRANSWEEP_CODE_VERSION="${GRANSWEEP_GIT_DESCRIBE}"
-  GRANSWEEP_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+                                                   ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(gransweep_runner PUBLIC gransweep_contract SQLite::SQLite3)
 
 add_executable(dem-sweep apps/dem_sweep.cpp)
 target_link_libraries(dem-sweep PRIVATE gransweep_runner CLI11::CLI11)
@@ -46,7 +44,7 @@ target_link_libraries(gransweep_runner PRIVATE Boost::headers)
 target_sources(dem-sweep PRIVATE query_command.cpp)
 
 #The local executor(dem - sweep run, retry, cancel) : runner lock, worker pool, ingest.
-target_sources(gransweep_runner PRIVATE runner_lock.cpp ingest.cpp run_dir.cpp run_dir_file.cpp
+target_sources(gransweep_runner PRIVATE runner_lock.cpp ingest.cpp run_dir.cpp
                                         disk_reserve.cpp job_queue.cpp
                                         command.cpp worker_command.cpp worker_process.cpp run_display.cpp core_count.cpp
                                         executor.cpp
@@ -79,6 +77,8 @@ add_custom_command(
   VERBATIM)
 add_custom_target(gransweep_dashboard_embed DEPENDS ${GRANSWEEP_DASHBOARD_EMBED})
 target_sources(gransweep_runner PRIVATE serve_api.cpp serve_run_dir.cpp)
+# The series API reads a run's series.h5 (core/include/gransweep/series_file.hpp).
+target_link_libraries(gransweep_runner PRIVATE gransweep_hdf5_io)
 target_sources(dem-sweep PRIVATE serve_command.cpp serve_http.cpp)
 add_dependencies(dem-sweep gransweep_dashboard_embed)
 target_include_directories(dem-sweep PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

@@ -9,7 +9,7 @@
 #include "gransweep/errors.hpp"
 #include "gransweep/message_text.hpp"
 #include "gransweep/runner_embedded.hpp"
-#include "gransweep/shear_series.hpp"
+#include "gransweep/summary_warnings.hpp"
 #include "result_columns.hpp"
 #include "results_view.hpp"
 #include "sweep_spec.hpp"
@@ -104,10 +104,6 @@ std::string damage(sqlite3* db) {
 }
 
 }  // namespace
-
-const char* code_version() {
-  return GRANSWEEP_CODE_VERSION;
-}
 
 // ---- CampaignDb --------------------------------------------------------------------------
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "gransweep/version.hpp"
 #include "sqlite_statement.hpp"
 
 namespace gransweep::runner {
@@ -19,8 +20,9 @@ struct Sweep;
 
 constexpr int kSchemaVersion = 6;
 
-// The code version compiled into this binary (git describe at configure time).
-const char* code_version();
+// The code version compiled into this binary (git describe at configure time), the one
+// dem-run stamps into its summaries.
+using gransweep::code_version;
 
 struct SubmitCounts {
   long long campaign_id = 0;

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "gransweep/scene.hpp"
+#include "gransweep/scene_data.hpp"
 
 namespace gransweep::runner {
 

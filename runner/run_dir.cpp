@@ -8,11 +8,11 @@
 #include <sstream>
 
 #include "campaign_db.hpp"
+#include "gransweep/atomic_file.hpp"
 #include "gransweep/json_input.hpp"
+#include "gransweep/run_dir_file.hpp"
 #include "gransweep/run_dir_names.hpp"
-#include "gransweep/scene.hpp"
-#include "gransweep/summary.hpp"
-#include "run_dir_file.hpp"
+#include "gransweep/scene_data.hpp"
 
 namespace gransweep::runner {
 

@@ -4,11 +4,11 @@
 #include <mutex>
 
 #include "campaign_db.hpp"
+#include "gransweep/run_dir_file.hpp"
 #include "gransweep/run_dir_names.hpp"
 #include "gransweep/series_file.hpp"
 #include "query.hpp"
 #include "results_view.hpp"
-#include "run_dir_file.hpp"
 #include "serve_run_dir.hpp"
 
 namespace gransweep::runner {

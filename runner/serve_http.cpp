@@ -8,7 +8,7 @@
 #include "campaign_db.hpp"
 #include "gransweep/dashboard_embedded.hpp"
 #include "gransweep/message_text.hpp"
-#include "run_dir_file.hpp"
+#include "gransweep/run_dir_file.hpp"
 #include "serve_api.hpp"
 #include "serve_run_dir.hpp"
 

@@ -16,9 +16,9 @@
 
 #include "campaign_db.hpp"
 #include "command.hpp"
+#include "gransweep/atomic_file.hpp"
 #include "gransweep/exit_codes.hpp"
 #include "gransweep/run_dir_names.hpp"
-#include "gransweep/summary.hpp"
 #include "ingest.hpp"
 #include "job_queue.hpp"
 #include "precision.hpp"

@@ -20,7 +20,7 @@
 #include "gransweep/json_schema.hpp"
 #include "gransweep/message_text.hpp"
 #include "gransweep/runner_embedded.hpp"
-#include "gransweep/scene.hpp"
+#include "gransweep/scene_data.hpp"
 #include "gransweep/scene_fields.hpp"
 #include "gransweep/sha256.hpp"
 #include "precision.hpp"
@@ -419,7 +419,7 @@ Sweep load_sweep_text(const std::string& text, const std::string& spec_dir_text)
   auto base_valid = [&]() {
     if (!base_ok) {
       try {
-        load_scene_text(base.scene.dump(), base.source_dir);
+        parse_scene_text(base.scene.dump(), base.source_dir);
         base_ok = true;
       } catch (const InvalidInput&) {
         base_ok = false;
@@ -508,7 +508,7 @@ Sweep load_sweep_text(const std::string& text, const std::string& spec_dir_text)
 }
 
 SweepJob make_job(const std::string& scene_text, const std::string& source_dir, Json params) {
-  const Scene resolved = load_scene_text(scene_text, source_dir);
+  const Scene resolved = parse_scene_text(scene_text, source_dir);
   SweepJob job;
   job.scene_text = canonical_scene_text(resolved);
   job.hash = sha256_hex(job.scene_text);

@@ -5,7 +5,10 @@
 //   /grid/~1contact~1mup: the scene has no key /contact/mup (allowed: kn, ks, ...)
 //   /grid/~1contact~1mu_p/2: -0.1 is rejected by the scene schema: /contact/mu_p: ...
 //   /max_jobs: the spec expands to 12000 jobs (grid 100 x 120), above max_jobs = 10000
-// and every expanded scene is validated (load_scene_text) before a sweep is returned.
+// and every expanded scene is validated (parse_scene_text, scene_data.hpp) before a sweep
+// is returned: everything but the run plan (the time step against the stable step, the
+// step counts, a free scene's energies and overlaps), which needs the kernel; dem-run
+// checks that before any work and fails such a job with exit 2, not retried.
 #pragma once
 
 #include <cstddef>

@@ -55,7 +55,7 @@ TEST(ContactModels, SchemaEnumsAreTheRegistrysNames) {
 }
 
 // The schema's contact keys are the model selectors, the law's own damping, and exactly the
-// keys the models declare (model_params.hpp): a model's new key must reach the schema, and
+// keys the models declare (contact_model_table.hpp): a model's new key must reach the schema, and
 // a schema key no model reads would be accepted and ignored everywhere.
 TEST(ContactModels, SchemaContactKeysAreTheModelsDeclarations) {
   const Json schema = Json::parse(schemas::kSceneSchema);

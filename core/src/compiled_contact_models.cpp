@@ -1,10 +1,31 @@
-// Looking up the scene's composition among the compiled ones (the list itself is
-// generated: src/compiled_contact_models.cpp.in).
+// The kernels of each compiled composition, in the order of the contract's list
+// (compiled_compositions_list.hpp, generated from GRANSWEEP_CONTACT_MODELS); the
+// contact_kernels_N.cpp files instantiate them.
 #include "gransweep/compiled_contact_models.hpp"
 
+#include <utility>
+
+#include "gransweep/compiled_compositions_list.hpp"
 #include "gransweep/contact_models/registry.hpp"
 
 namespace gransweep {
+namespace {
+
+template <std::size_t... I>
+std::vector<CompiledComposition> compositions(std::index_sequence<I...>) {
+  constexpr auto& list = kCompiledCompositions;
+  return {CompiledComposition{
+      list[I].normal, list[I].tangential, list[I].twisting,
+      &System::kernels_of<CompositionAt<list[I].normal, list[I].tangential, list[I].twisting>>}...};
+}
+
+}  // namespace
+
+const std::vector<CompiledComposition>& compiled_compositions() {
+  static const std::vector<CompiledComposition> list =
+      compositions(std::make_index_sequence<kCompiledCompositions.size()>());
+  return list;
+}
 
 KernelsOf compiled_contact_kernels(const ContactParams& c) {
   for (const CompiledComposition& k : compiled_compositions()) {
@@ -13,19 +34,6 @@ KernelsOf compiled_contact_kernels(const ContactParams& c) {
       return k.kernels;
   }
   return nullptr;
-}
-
-std::string uncompiled_contact_models_message(const ContactParams& c) {
-  const std::string wanted =
-      composition_label(c.normal_model, c.tangential_model, c.twisting_model);
-  std::string have;
-  for (const CompiledComposition& k : compiled_compositions()) {
-    if (!have.empty()) have.push_back(';');
-    have.append(composition_label(k.normal, k.tangential, k.twisting));
-  }
-  return "contact models " + wanted + " (normal/tangential/twisting) are not compiled in this " +
-         "build, which has " + have + "; add it: cmake -B build -DGRANSWEEP_CONTACT_MODELS=\"" +
-         have + ";" + wanted + "\" and rebuild";
 }
 
 }  // namespace gransweep

@@ -4,7 +4,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include "gransweep/summary.hpp"  // write_file_atomically
+#include "gransweep/atomic_file.hpp"
 
 namespace gransweep::hdf5 {
 namespace {

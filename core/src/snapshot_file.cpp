@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "gransweep/summary.hpp"  // write_file_atomically, for the .xmf text
+#include "gransweep/atomic_file.hpp"  // for the .xmf text
 #include "h5_helpers.hpp"
 
 namespace gransweep {

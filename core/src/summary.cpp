@@ -1,13 +1,8 @@
 #include "gransweep/summary.hpp"
 
-#include <fcntl.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <stdexcept>
 
 #include "gransweep/errors.hpp"
 
@@ -61,14 +56,10 @@ nlohmann::json particle_state_json(const Particles& p) {
   return out;
 }
 
-std::string version_line(const std::string& program) {
-  return program + " " + GRANSWEEP_VERSION + " (" + GRANSWEEP_COMPILER + ")";
-}
-
 nlohmann::json provenance_json() {
   char host[256] = "unknown";
   gethostname(host, sizeof host - 1);
-  return {{"code_version", GRANSWEEP_VERSION}, {"compiler", GRANSWEEP_COMPILER}, {"host", host}};
+  return {{"code_version", code_version()}, {"compiler", compiler_name()}, {"host", host}};
 }
 
 namespace {
@@ -98,33 +89,6 @@ void write_summary(const std::string& path, const nlohmann::json& summary) {
         "); no summary.json was written");
   }
   write_file_atomically(path, summary.dump(2) + "\n");
-}
-
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
-  if (fd < 0) throw std::runtime_error("cannot create " + tmp + ": " + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(err));
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot flush " + tmp + ": " + std::strerror(err));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + std::strerror(err));
-  }
 }
 
 }  // namespace gransweep

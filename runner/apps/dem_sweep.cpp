@@ -27,7 +27,7 @@
 #include "gransweep/errors.hpp"
 #include "gransweep/exit_codes.hpp"
 #include "gransweep/message_text.hpp"
-#include "gransweep/summary.hpp"
+#include "gransweep/version.hpp"
 #include "precision.hpp"
 #include "query_command.hpp"
 #include "results_view.hpp"

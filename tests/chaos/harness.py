@@ -13,9 +13,9 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def exit_code(name):
-    """An exit code by its name in core/include/gransweep/exit_codes.hpp (written once
+    """An exit code by its name in contract/include/gransweep/exit_codes.hpp (written once
     there), e.g. exit_code("kJobsFailed")."""
-    text = (ROOT / "core/include/gransweep/exit_codes.hpp").read_text()
+    text = (ROOT / "contract/include/gransweep/exit_codes.hpp").read_text()
     match = re.search(r"constexpr int " + name + r" = (\d+);", text)
     if not match:
         raise KeyError(f"{name} is not an integer exit code in exit_codes.hpp")

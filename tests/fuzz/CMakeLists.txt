@@ -7,7 +7,7 @@ add_executable(test_fuzz_replay
   ${CMAKE_SOURCE_DIR}/fuzz/fuzz_where.cpp
 )
 target_include_directories(test_fuzz_replay PRIVATE ${CMAKE_SOURCE_DIR}/fuzz)
-target_link_libraries(test_fuzz_replay PRIVATE gransweep_runner GTest::gtest_main)
+target_link_libraries(test_fuzz_replay PRIVATE gransweep_runner gransweep_core GTest::gtest_main)
 target_compile_definitions(test_fuzz_replay PRIVATE
   GRANSWEEP_FUZZ_DIR="${CMAKE_SOURCE_DIR}/fuzz"
   GRANSWEEP_FUZZ_SPEC_DIR="${CMAKE_SOURCE_DIR}/fuzz/spec_dir")

@@ -6,7 +6,10 @@ add_executable(gransweep_runner_tests
   test_core_count.cpp
   test_run_display.cpp
 )
-target_link_libraries(gransweep_runner_tests PRIVATE gransweep_runner GTest::gtest_main)
+# The kernel too, for the tests only: they load scenes as dem-run does (gransweep/scene.hpp,
+# with the run plan) to compare with what the runner made of them.
+target_link_libraries(gransweep_runner_tests PRIVATE gransweep_runner gransweep_core
+                                                     GTest::gtest_main)
 target_compile_definitions(gransweep_runner_tests PRIVATE
   DEM_SWEEP_PATH="$<TARGET_FILE:dem-sweep>"
   GRANSWEEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -30,3 +33,10 @@ target_sources(gransweep_runner_tests PRIVATE test_shared_specimen.cpp)
 target_compile_definitions(gransweep_runner_tests PRIVATE DEM_RUN_PATH="$<TARGET_FILE:dem-run>")
 target_include_directories(gransweep_runner_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests
                                                    ${CMAKE_BINARY_DIR}/runner)
+
+# dem-sweep links the contract library and not the kernel (no OpenMP runtime, none of the
+# kernel's symbols); the same check run on dem-run must find both.
+add_test(NAME RunnerLinksNoKernel
+         COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:dem-sweep> -DKERNEL=$<TARGET_FILE:dem-run>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/links_no_kernel.cmake)
+set_tests_properties(RunnerLinksNoKernel PROPERTIES TIMEOUT 60)

@@ -1,5 +1,5 @@
 // The compositions of contact models this build compiles kernels for: the list
-// GRANSWEEP_CONTACT_MODELS of core/CMakeLists.txt ("normal/tangential/twisting" entries,
+// GRANSWEEP_CONTACT_MODELS of contract/CMakeLists.txt ("normal/tangential/twisting" entries,
 // e.g. "hertz/mindlin/separate"), from which the build generates one file per entry. Each
 // composition costs about 45 s of compile time (32 kernels); a scene whose composition is
 // not compiled is refused at load with the line to add.
@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "gransweep/contact_model_table.hpp"
 #include "gransweep/contact_params.hpp"
 #include "gransweep/system.hpp"
 
@@ -26,8 +27,7 @@ const std::vector<CompiledComposition>& compiled_compositions();
 // The kernels of the scene's composition, or nullptr when the build does not compile it.
 KernelsOf compiled_contact_kernels(const ContactParams& contact);
 
-// "contact models walton_braun/mindlin/coupled are not compiled in this build (it has
-// ...); reconfigure with ... and rebuild".
-std::string uncompiled_contact_models_message(const ContactParams& contact);
+// composition_compiled and uncompiled_contact_models_message (contact_model_table.hpp)
+// answer from the same list without the kernel.
 
 }  // namespace gransweep

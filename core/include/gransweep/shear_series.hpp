@@ -10,6 +10,7 @@
 #include "gransweep/energy_ledger.hpp"
 #include "gransweep/scene.hpp"
 #include "gransweep/series_file.hpp"
+#include "gransweep/summary_warnings.hpp"  // the warnings it writes
 
 namespace gransweep {
 
@@ -29,11 +30,6 @@ struct ShearSample {
   // The central half of the layer (layer_structure.hpp).
   double solid_fraction = 0, coordination_backbone = 0, rattler_fraction = 0;
 };
-
-// The summary's warnings each start with the field they concern; dem-sweep status picks
-// them out by these.
-inline constexpr char kWindowWarning[] = "steady_window: ";  // window before steady state
-inline constexpr char kSemWarning[] = "_sem: ";              // after mu_s, mu_e, ...: no plateau
 
 class ShearSeries {
  public:

@@ -14,7 +14,7 @@
 #include <array>
 #include <string_view>
 
-#include "gransweep/contact_models/model_params.hpp"
+#include "gransweep/contact_model_table.hpp"
 #include "gransweep/contact_models/moment_kinematics.hpp"
 #include "gransweep/contact_models/moment_separate.hpp"
 #include "gransweep/contact_params.hpp"
@@ -24,9 +24,10 @@
 namespace gransweep {
 
 struct MomentCoupled {
-  static constexpr std::string_view name = "coupled";
-  // The keys of "contact" it reads (model_params.hpp): one cap, so no mu_tw.
-  static constexpr std::array params{ModelParam{"kr"}, ModelParam{"ktw"}, ModelParam{"mu_r"}};
+  // Its name and the keys of "contact" it reads: entry 1 of kTwistingModelTable
+  // (contact_model_table.hpp), whose order registry.hpp checks.
+  static constexpr const ModelDeclaration& declaration = kTwistingModelTable.models[1];
+  static constexpr std::string_view name = declaration.name;
 
   static constexpr bool one_spring = true;  // rolling and twisting act together
 

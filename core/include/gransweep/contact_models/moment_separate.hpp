@@ -11,7 +11,7 @@
 #include <array>
 #include <string_view>
 
-#include "gransweep/contact_models/model_params.hpp"
+#include "gransweep/contact_model_table.hpp"
 #include "gransweep/contact_models/moment_kinematics.hpp"
 #include "gransweep/contact_params.hpp"
 #include "gransweep/objective_rotation.hpp"
@@ -20,10 +20,10 @@
 namespace gransweep {
 
 struct MomentSeparate {
-  static constexpr std::string_view name = "separate";
-  // The keys of "contact" it reads (model_params.hpp).
-  static constexpr std::array params{ModelParam{"kr"}, ModelParam{"ktw"}, ModelParam{"mu_r"},
-                                     ModelParam{"mu_tw"}};
+  // Its name and the keys of "contact" it reads: entry 0 of kTwistingModelTable
+  // (contact_model_table.hpp), whose order registry.hpp checks.
+  static constexpr const ModelDeclaration& declaration = kTwistingModelTable.models[0];
+  static constexpr std::string_view name = declaration.name;
 
   static constexpr bool one_spring = false;  // rolling and twisting act together
 

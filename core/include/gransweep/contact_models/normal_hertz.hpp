@@ -14,7 +14,7 @@
 #include <cmath>
 #include <string_view>
 
-#include "gransweep/contact_models/model_params.hpp"
+#include "gransweep/contact_model_table.hpp"
 #include "gransweep/contact_models/normal_force.hpp"
 #include "gransweep/contact_params.hpp"
 #include "gransweep/lanes.hpp"
@@ -22,10 +22,10 @@
 namespace gransweep {
 
 struct NormalHertz {
-  static constexpr std::string_view name = "hertz";
-  // The keys of "contact" it reads (model_params.hpp): one material for both spheres.
-  static constexpr std::array params{ModelParam{"youngs_modulus", "E of the particles, Pa, > 0"},
-                                     ModelParam{"poisson_ratio", "nu, 0 to below 0.5"}};
+  // Its name and the keys of "contact" it reads: entry 1 of kNormalModelTable
+  // (contact_model_table.hpp), whose order registry.hpp checks.
+  static constexpr const ModelDeclaration& declaration = kNormalModelTable.models[1];
+  static constexpr std::string_view name = declaration.name;
 
   struct Constants {
     explicit Constants(const ContactParams& p)

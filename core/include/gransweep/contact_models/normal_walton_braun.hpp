@@ -14,7 +14,7 @@
 #include <cmath>
 #include <string_view>
 
-#include "gransweep/contact_models/model_params.hpp"
+#include "gransweep/contact_model_table.hpp"
 #include "gransweep/contact_models/normal_force.hpp"
 #include "gransweep/contact_params.hpp"
 #include "gransweep/lanes.hpp"
@@ -22,9 +22,10 @@
 namespace gransweep {
 
 struct NormalWaltonBraun {
-  static constexpr std::string_view name = "walton_braun";
-  // The keys of "contact" it reads (model_params.hpp).
-  static constexpr std::array params{ModelParam{"kn"}, ModelParam{"er"}};
+  // Its name and the keys of "contact" it reads: entry 0 of kNormalModelTable
+  // (contact_model_table.hpp), whose order registry.hpp checks.
+  static constexpr const ModelDeclaration& declaration = kNormalModelTable.models[0];
+  static constexpr std::string_view name = declaration.name;
 
   struct Constants {
     explicit Constants(const ContactParams& p)

@@ -1,9 +1,9 @@
-// The contact sub-models, one registration line each (docs/physics.md, section 1). A
-// scene names one model per axis ("contact": {"normal", "tangential", "twisting"}); the
-// first of each list is the default. ContactParams holds the index into each list, the
-// scene schema's enums must list these names (tests/test_contact_models.cpp checks it),
-// and the kernel is compiled for the compositions GRANSWEEP_CONTACT_MODELS names
-// (core/CMakeLists.txt; compiled_contact_models.hpp).
+// The contact sub-models as types, one registration line each (docs/physics.md, section
+// 1). A scene names one model per axis ("contact": {"normal", "tangential", "twisting"});
+// the names, their order (the first of each list is the default) and the keys each model
+// reads are the contract's (contact_model_table.hpp), and each list here is checked to
+// follow it. ContactParams holds the index into each list, and the kernel is compiled for
+// the compositions GRANSWEEP_CONTACT_MODELS names (compiled_contact_models.hpp).
 #pragma once
 
 #include <array>
@@ -14,6 +14,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "gransweep/contact_model_table.hpp"
 #include "gransweep/contact_models/moment_coupled.hpp"
 #include "gransweep/contact_models/moment_separate.hpp"
 #include "gransweep/contact_models/normal_hertz.hpp"
@@ -66,35 +67,16 @@ template <std::size_t N, std::size_t Tg, std::size_t Tw>
 using CompositionAt =
     Composition<NormalModels::at<N>, TangentialModels::at<Tg>, TwistingModels::at<Tw>>;
 
-// "normal/tangential/twisting", the spelling of GRANSWEEP_CONTACT_MODELS.
-inline std::string composition_label(std::size_t normal, std::size_t tangential,
-                                     std::size_t twisting) {
-  return std::string(NormalModels::names[normal]) + "/" +
-         std::string(TangentialModels::names[tangential]) + "/" +
-         std::string(TwistingModels::names[twisting]);
+// Each type list holds the contract's models in the contract's order.
+template <class List>
+constexpr bool follows_table(const AxisModels& table) {
+  if (List::size != table.size()) return false;
+  for (std::size_t i = 0; i < List::size; ++i)
+    if (List::names[i] != table.models[i].name) return false;
+  return true;
 }
-
-}  // namespace gransweep
-
-namespace gransweep {
-
-// What the models read of a scene's "contact" object, from their `params` declarations
-// (model_params.hpp); implemented in contact_models.cpp over the three lists above.
-
-// Every key some model declares, once each, in registry order.
-std::vector<std::string> declared_contact_keys();
-
-// Whether the scene's models (c's indices) read `key`; true for a key no model declares.
-bool contact_models_read(const ContactParams& c, std::string_view key);
-
-// The models that declare `key`, e.g. `normal "hertz", tangential "mindlin"`.
-std::string contact_key_readers(std::string_view key);
-
-// The keys the scene's models require (no default), once each, in registry order, with
-// what the scene must give and which of its models require it.
-struct RequiredContactKey {
-  std::string key, what, required_by;
-};
-std::vector<RequiredContactKey> required_contact_keys(const ContactParams& c);
+static_assert(follows_table<NormalModels>(kNormalModelTable));
+static_assert(follows_table<TangentialModels>(kTangentialModelTable));
+static_assert(follows_table<TwistingModels>(kTwistingModelTable));
 
 }  // namespace gransweep

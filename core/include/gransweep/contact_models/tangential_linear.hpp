@@ -8,7 +8,7 @@
 #include <cmath>
 #include <string_view>
 
-#include "gransweep/contact_models/model_params.hpp"
+#include "gransweep/contact_model_table.hpp"
 #include "gransweep/contact_models/normal_force.hpp"
 #include "gransweep/contact_params.hpp"
 #include "gransweep/lanes.hpp"
@@ -16,9 +16,10 @@
 namespace gransweep {
 
 struct TangentialLinear {
-  static constexpr std::string_view name = "linear";
-  // The keys of "contact" it reads (model_params.hpp).
-  static constexpr std::array params{ModelParam{"ks"}, ModelParam{"mu_p"}};
+  // Its name and the keys of "contact" it reads: entry 0 of kTangentialModelTable
+  // (contact_model_table.hpp), whose order registry.hpp checks.
+  static constexpr const ModelDeclaration& declaration = kTangentialModelTable.models[0];
+  static constexpr std::string_view name = declaration.name;
   static constexpr std::string_view stiffness_field = "ks";
 
   struct Constants {

@@ -15,7 +15,7 @@
 #include <cmath>
 #include <string_view>
 
-#include "gransweep/contact_models/model_params.hpp"
+#include "gransweep/contact_model_table.hpp"
 #include "gransweep/contact_models/normal_force.hpp"
 #include "gransweep/contact_params.hpp"
 #include "gransweep/lanes.hpp"
@@ -23,11 +23,10 @@
 namespace gransweep {
 
 struct TangentialMindlin {
-  static constexpr std::string_view name = "mindlin";
-  // The keys of "contact" it reads (model_params.hpp): k_t from one material.
-  static constexpr std::array params{ModelParam{"youngs_modulus", "E of the particles, Pa, > 0"},
-                                     ModelParam{"poisson_ratio", "nu, 0 to below 0.5"},
-                                     ModelParam{"mu_p"}};
+  // Its name and the keys of "contact" it reads: entry 1 of kTangentialModelTable
+  // (contact_model_table.hpp), whose order registry.hpp checks.
+  static constexpr const ModelDeclaration& declaration = kTangentialModelTable.models[1];
+  static constexpr std::string_view name = declaration.name;
   static constexpr std::string_view stiffness_field = "youngs_modulus";
 
   struct Constants {

@@ -1,9 +1,9 @@
-#include "run_dir_file.hpp"
+#include "gransweep/run_dir_file.hpp"
 
 #include "gransweep/input_file.hpp"
 #include "gransweep/message_text.hpp"
 
-namespace gransweep::runner {
+namespace gransweep {
 
 std::string read_run_dir_file(const std::filesystem::path& path, std::uintmax_t max_bytes,
                               Oversize oversize) {
@@ -17,4 +17,4 @@ std::string read_run_dir_file(const std::filesystem::path& path, std::uintmax_t 
   }
 }
 
-}  // namespace gransweep::runner
+}  // namespace gransweep

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace gransweep::runner {
+namespace gransweep {
 
 class RunDirFileError : public std::runtime_error {
  public:
@@ -25,4 +25,4 @@ enum class Oversize { kRefuse, kReadTail };
 std::string read_run_dir_file(const std::filesystem::path& path, std::uintmax_t max_bytes,
                               Oversize oversize = Oversize::kRefuse);
 
-}  // namespace gransweep::runner
+}  // namespace gransweep

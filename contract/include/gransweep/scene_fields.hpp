@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "gransweep/scene.hpp"
+#include "gransweep/scene_data.hpp"
 
 namespace gransweep {
 

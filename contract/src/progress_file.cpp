@@ -3,7 +3,7 @@
 #include <exception>
 #include <utility>
 
-#include "gransweep/summary.hpp"
+#include "gransweep/atomic_file.hpp"
 
 namespace gransweep {
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "gransweep/contact_models/registry.hpp"
+#include "gransweep/contact_model_table.hpp"
 
 namespace gransweep {
 namespace {
@@ -157,26 +157,28 @@ SceneField follows(std::string pointer, SceneKinds kinds, Get get,
   return f;
 }
 
-// A contact model's name (registry.hpp), held as its index in List. The default model
-// stays out of the canonical scene, so a scene that does not choose keeps the identity it
-// had before the models could be chosen.
-template <class List>
-SceneField model_field(std::string pointer, std::uint8_t ContactParams::*member) {
+// A contact model's name (contact_model_table.hpp), held as its index in the axis's list.
+// The default model stays out of the canonical scene, so a scene that does not choose
+// keeps the identity it had before the models could be chosen.
+SceneField model_field(std::string pointer, const AxisModels& list,
+                       std::uint8_t ContactParams::*member) {
   SceneField f;
   f.pointer = std::move(pointer);
   f.kinds = kBothKinds;
-  f.read = [member, at = f.pointer](const Json& j, Scene& s) {
-    const std::size_t index = List::index_of(j.get<std::string>());
-    if (index >= List::size)  // the schema's enum and the registry disagree
-      throw std::logic_error(at + ": " + j.get<std::string>() + " is not in the model registry");
+  f.read = [member, &list, at = f.pointer](const Json& j, Scene& s) {
+    const std::size_t index = list.index_of(j.get<std::string>());
+    if (index >= list.size())  // the schema's enum and the model table disagree
+      throw std::logic_error(at + ": " + j.get<std::string>() + " is not in the model table");
     s.contact.*member = static_cast<std::uint8_t>(index);
   };
-  f.write = [member](const Scene& s) { return Json(std::string(List::names[s.contact.*member])); };
+  f.write = [member, &list](const Scene& s) {
+    return Json(std::string(list.models[s.contact.*member].name));
+  };
   f.present = [member](const Scene& s) { return s.contact.*member != 0; };
   return f;
 }
 
-// A contact key that the models declare (model_params.hpp) enters the canonical scene only
+// A contact key that the models declare (contact_model_table.hpp) enters the canonical scene only
 // where the scene's models read it, so a parameter they ignore cannot split one job in two.
 void hold_contact_keys_where_read(std::vector<SceneField>& table) {
   const std::string prefix = "/contact/";
@@ -227,9 +229,9 @@ std::vector<SceneField> build_table() {
       // The contact law, both kinds (a simple_shear scene's shear phase): the models, then
       // their parameters, each in the identity only where the models read it
       // (hold_contact_keys_where_read).
-      model_field<NormalModels>("/contact/normal", &ContactParams::normal_model),
-      model_field<TangentialModels>("/contact/tangential", &ContactParams::tangential_model),
-      model_field<TwistingModels>("/contact/twisting", &ContactParams::twisting_model),
+      model_field("/contact/normal", kNormalModelTable, &ContactParams::normal_model),
+      model_field("/contact/tangential", kTangentialModelTable, &ContactParams::tangential_model),
+      model_field("/contact/twisting", kTwistingModelTable, &ContactParams::twisting_model),
       field(
           "/contact/kn", both, [](auto& s) -> auto& { return s.contact.kn; }),
       field(

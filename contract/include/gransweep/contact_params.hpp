@@ -6,8 +6,8 @@
 namespace gransweep {
 
 struct ContactParams {
-  // The sub-model of each axis: an index into NormalModels, TangentialModels and
-  // TwistingModels (contact_models/registry.hpp); 0 is the default of each.
+  // The sub-model of each axis: an index into its list of contact_model_table.hpp (and of
+  // the kernel's contact_models/registry.hpp); 0 is the default of each.
   std::uint8_t normal_model = 0;      // 0 walton_braun
   std::uint8_t tangential_model = 0;  // 0 linear
   std::uint8_t twisting_model = 0;    // 0 separate
@@ -30,8 +30,8 @@ struct ContactParams {
   double g_star() const {
     return youngs_modulus / (4.0 * (2.0 - poisson_ratio) * (1.0 + poisson_ratio));
   }
-  // A mode "acts" when its spring can hold a load; an idle mode is compiled out
-  // (contact_models.cpp, which knows the models).
+  // A mode "acts" when its spring can hold a load; an idle mode is compiled out. Defined
+  // by the kernel (core/src/contact_models.cpp, which knows the models' laws).
   bool tangential_acts() const;
   bool rolling_acts() const;
   bool twisting_acts() const;
