@@ -18,7 +18,19 @@ add_custom_command(
   DEPENDS ${GRANSWEEP_RUNNER_EMBED_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
   COMMENT "Embedding the sweep schema and the campaign database schema"
   VERBATIM)
-add_custom_target(gransweep_runner_embed DEPENDS ${GRANSWEEP_RUNNER_EMBED})
+# The migrations of the database (runner/migrations/NNNN_name.sql), in number order.
+file(GLOB GRANSWEEP_MIGRATIONS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/migrations/*.sql)
+set(GRANSWEEP_MIGRATIONS_EMBED ${CMAKE_CURRENT_BINARY_DIR}/gransweep/runner_migrations.hpp)
+string(REPLACE ";" "$<SEMICOLON>" migration_files "${GRANSWEEP_MIGRATIONS}")
+add_custom_command(
+  OUTPUT ${GRANSWEEP_MIGRATIONS_EMBED}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${GRANSWEEP_MIGRATIONS_EMBED} "-DFILES=${migration_files}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_migrations.cmake
+  DEPENDS ${GRANSWEEP_MIGRATIONS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_migrations.cmake
+  COMMENT "Embedding the campaign database's migrations"
+  VERBATIM)
+add_custom_target(gransweep_runner_embed DEPENDS ${GRANSWEEP_RUNNER_EMBED}
+                                                 ${GRANSWEEP_MIGRATIONS_EMBED})
 
 add_library(gransweep_runner
   sqlite_statement.cpp
@@ -26,6 +38,7 @@ add_library(gransweep_runner
   sweep_spec.cpp
   precision.cpp
   campaign_db.cpp
+  migration.cpp
 )
 add_dependencies(gransweep_runner gransweep_runner_embed)
 target_include_directories(gransweep_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}

@@ -10,6 +10,7 @@
 #include "gransweep/message_text.hpp"
 #include "gransweep/runner_embedded.hpp"
 #include "gransweep/summary_warnings.hpp"
+#include "migration.hpp"
 #include "result_columns.hpp"
 #include "results_view.hpp"
 #include "sweep_spec.hpp"
@@ -40,15 +41,14 @@ std::string uri_path(const std::string& path) {
   return out;
 }
 
-// The tables of schema.sql, each with its columns (name, type) in schema order.
-using SchemaColumns = std::vector<std::pair<std::string, std::string>>;
-std::vector<std::pair<std::string, SchemaColumns>> schema_tables() {
+// The tables of schema.sql (the tables every campaign database has had since schema 1).
+std::vector<std::string> schema_tables() {
   sqlite3* fresh = nullptr;
   if (sqlite3_open(":memory:", &fresh) != SQLITE_OK) {
     sqlite3_close(fresh);
     throw DbError("cannot open an in-memory database to read the schema");
   }
-  std::vector<std::pair<std::string, SchemaColumns>> tables;
+  std::vector<std::string> tables;
   try {
     if (sqlite3_exec(fresh, embedded::kSchemaSql, nullptr, nullptr, nullptr) != SQLITE_OK) {
       throw_db_error(fresh, "cannot create the schema in memory");
@@ -56,12 +56,7 @@ std::vector<std::pair<std::string, SchemaColumns>> schema_tables() {
     Statement names(fresh,
                     "SELECT name FROM sqlite_schema WHERE type = 'table' AND name NOT LIKE "
                     "'sqlite~_%' ESCAPE '~' ORDER BY name");
-    while (names.step()) tables.push_back({names.column_text(0), {}});
-    for (auto& [table, columns] : tables) {
-      Statement info(fresh, "SELECT name, type FROM pragma_table_info(?) ORDER BY cid");
-      info.bind(1, table);
-      while (info.step()) columns.push_back({info.column_text(0), info.column_text(1)});
-    }
+    while (names.step()) tables.push_back(names.column_text(0));
   } catch (...) {
     sqlite3_close(fresh);
     throw;
@@ -73,26 +68,10 @@ std::vector<std::pair<std::string, SchemaColumns>> schema_tables() {
 // The campaign tables the database lacks ("" when it has them all): a file that lacks
 // one is not a campaign database, whatever its user_version says.
 std::string missing_table(sqlite3* db) {
-  for (const auto& [table, columns] : schema_tables()) {
+  for (const std::string& table : schema_tables()) {
     if (columns_of(db, table).empty()) return table;
   }
   return {};
-}
-
-// Every later schema only added columns (jobs.slurm_job in 2, results columns in 3 and
-// 4): each column of schema.sql that a table lacks is appended, in schema order and with
-// its type. Idempotent, so a database whose user_version is lower than its columns (a
-// relabelled file, an upgrade cut short) is upgraded all the same.
-void add_missing_columns(CampaignDb& db) {
-  for (const auto& [table, columns] : schema_tables()) {
-    const std::set<std::string> have = columns_of(db.handle(), table);
-    for (const auto& [name, type] : columns) {
-      if (have.count(name)) continue;
-      db.exec(("ALTER TABLE " + sql_identifier(table) + " ADD COLUMN " + sql_identifier(name) +
-               " " + type)
-                  .c_str());
-    }
-  }
 }
 
 // PRAGMA quick_check's first finding, or "" for a sound file (it reads every page; a
@@ -186,14 +165,11 @@ CampaignDb CampaignDb::open(const std::string& path, bool read_only) {
   if (version > 0 && version < kSchemaVersion) {
     Transaction t(out);
     // Read again inside the transaction: another process may have just upgraded it.
-    if (scalar(db, "PRAGMA user_version") < kSchemaVersion) {
-      add_missing_columns(out);
-      add_result_columns(out);
-      if (version < 6) out.relativise_run_dirs();
+    if (const long long now = scalar(db, "PRAGMA user_version"); now < kSchemaVersion) {
+      apply_migrations(out, now);
       if (scalar(db, "SELECT count(*) FROM sqlite_schema WHERE name = 'results_by_params'")) {
         refresh_results_view(db);  // they list the results columns
       }
-      out.exec(("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
     }
     t.commit();
   }
@@ -253,7 +229,9 @@ void CampaignDb::init_schema() {
   // Checked again inside the transaction: another process may have just created it.
   if (scalar(db_, "PRAGMA user_version") == 0) {
     exec(embedded::kSchemaSql);
-    add_result_columns(*this);
+    // Schema 1 as it is now; the migrations then add nothing to it but their records, the
+    // generated results columns and user_version.
+    apply_migrations(*this, 1);
   }
   t.commit();
 }

@@ -1,6 +1,7 @@
-// The campaign database (runner/schema.sql, schema version kSchemaVersion, and the results
-// columns of result_columns.hpp): SQLite in WAL mode with a
-// 5 s busy timeout; every write is one short BEGIN IMMEDIATE ... COMMIT transaction.
+// The campaign database (runner/schema.sql, brought to schema version kSchemaVersion by
+// the migrations of migration.hpp, and the results columns of result_columns.hpp): SQLite
+// in WAL mode with a 5 s busy timeout; every write is one short BEGIN IMMEDIATE ... COMMIT
+// transaction.
 #pragma once
 
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "gransweep/runner_migrations.hpp"
 #include "gransweep/version.hpp"
 #include "sqlite_statement.hpp"
 
@@ -18,7 +20,8 @@ namespace gransweep::runner {
 
 struct Sweep;
 
-constexpr int kSchemaVersion = 6;
+// The number of the last migration (runner/migrations/).
+constexpr int kSchemaVersion = embedded::kMigrations.back().number;
 
 // The code version compiled into this binary (git describe at configure time), the one
 // dem-run stamps into its summaries.
@@ -82,6 +85,9 @@ class CampaignDb {
   // lies inside it (so a database moved or copied with its runs keeps working), else
   // absolute. Readers resolve it with resolve_run_dir.
   std::string stored_run_dir(const std::filesystem::path& run_dir) const;
+  // Absolute run dirs inside the database's directory become relative (the hook
+  // relative_run_dirs of migration 6).
+  void relativise_run_dirs();
 
   // Stores the campaign and its jobs in one transaction (see dem-sweep submit).
   SubmitCounts submit(const Sweep& sweep, bool rerun_stale);
@@ -91,8 +97,6 @@ class CampaignDb {
  private:
   explicit CampaignDb(sqlite3* db) : db_(db) {}
   void init_schema();
-  // Schema 6: absolute run dirs inside the database's directory become relative.
-  void relativise_run_dirs();
   // Appends (and fills) the results columns a statistic new to the summary schema adds.
   void add_new_result_columns();
   sqlite3* db_ = nullptr;

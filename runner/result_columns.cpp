@@ -72,16 +72,6 @@ const std::vector<ResultColumn>& result_columns() {
   return columns;
 }
 
-const std::vector<std::pair<std::string, std::string>>& renamed_result_columns() {
-  static const std::vector<std::pair<std::string, std::string>> renamed = {
-      {"energy_fraction_normal", "energy_fraction.normal"},
-      {"energy_fraction_tangential", "energy_fraction.tangential"},
-      {"energy_fraction_rolling", "energy_fraction.rolling"},
-      {"energy_fraction_twisting", "energy_fraction.twisting"},
-  };
-  return renamed;
-}
-
 void bind_result_value(Statement& stmt, int pos, const ResultColumn& column,
                        const nlohmann::json& summary) {
   const nlohmann::json* v = &summary;
@@ -108,16 +98,7 @@ void bind_result_value(Statement& stmt, int pos, const ResultColumn& column,
 
 bool add_result_columns(CampaignDb& db) {
   sqlite3* h = db.handle();
-  std::set<std::string> have = columns_of(h, "results");
-  bool changed = false;
-  for (const auto& [old_name, new_name] : renamed_result_columns()) {
-    if (!have.count(old_name) || have.count(new_name)) continue;
-    db.exec(("ALTER TABLE results RENAME COLUMN " + sql_identifier(old_name) + " TO " +
-             sql_identifier(new_name))
-                .c_str());
-    changed = true;
-  }
-  have = columns_of(h, "results");
+  const std::set<std::string> have = columns_of(h, "results");
   std::vector<const ResultColumn*> added;
   for (const ResultColumn& c : result_columns()) {
     if (have.count(c.name)) continue;
@@ -125,7 +106,7 @@ bool add_result_columns(CampaignDb& db) {
         ("ALTER TABLE results ADD COLUMN " + sql_identifier(c.name) + " " + c.sql_type).c_str());
     added.push_back(&c);
   }
-  if (added.empty()) return changed;
+  if (added.empty()) return false;
   // Fill the new columns of the stored rows from their own summaries, as ingest would.
   std::string sets;
   for (const ResultColumn* c : added) {

@@ -29,18 +29,15 @@ struct ResultColumn {
 // In the summary schema's order.
 const std::vector<ResultColumn>& result_columns();
 
-// Columns of schema 4 and before that hold a generated column's values under another
-// name (old -> new); schema 5 renames them.
-const std::vector<std::pair<std::string, std::string>>& renamed_result_columns();
-
 // Binds the column's value in `summary` at position `pos` (NULL where the summary has no
 // such value, or a null, array or object there).
 void bind_result_value(Statement& stmt, int pos, const ResultColumn& column,
                        const nlohmann::json& summary);
 
-// Renames the old columns, appends every generated column the table lacks and fills the
-// appended ones from each row's summary_json. Idempotent; returns whether it changed the
-// table. Runs inside the caller's transaction.
+// Appends every generated column the table lacks and fills the appended ones from each
+// row's summary_json (the hook generated_result_columns of migration 5, and at every
+// open for a statistic new to the summary schema). Idempotent; returns whether it changed
+// the table. Runs inside the caller's transaction.
 bool add_result_columns(CampaignDb& db);
 
 }  // namespace gransweep::runner

@@ -1,7 +1,9 @@
--- gransweep campaign database, schema version 5 (PRAGMA user_version = 5). Older
--- databases are upgraded in place by the first command that writes them: version 1 by
--- adding jobs.slurm_job, versions 1 to 4 by the generated results columns they lack
--- (filled from summary_json) and, for 1 to 4, the rename of energy_fraction_<mode>.
+-- gransweep campaign database: its tables as they are now. A new database is made from
+-- this file and then taken through the migrations (runner/migrations/NNNN_name.sql, each
+-- from schema NNNN - 1 to NNNN), which find nothing to change here but the generated
+-- results columns to append, and record themselves in schema_migrations (number, name,
+-- applied) and PRAGMA user_version. An older database is upgraded in place by the same
+-- migrations, from its user_version on, by the first command that writes it.
 -- Created by dem-sweep on first use; WAL mode, busy timeout 5 s. Only dem-sweep commands
 -- write it, each in a short BEGIN IMMEDIATE ... COMMIT transaction.
 
@@ -55,7 +57,7 @@ CREATE TABLE campaign_jobs (
 -- named by its path with dots, e.g. mu_s_mean, energy.dissipated.normal) and appended
 -- after these two by the first command that writes the database; a statistic new to the
 -- summary schema is appended the same way and filled from each row's summary_json.
--- Schema 5 renamed the energy_fraction_<mode> columns of schemas 1-4 to
+-- Migration 5 renamed the energy_fraction_<mode> columns of schemas 1-4 to
 -- energy_fraction.<mode>. The summary's warnings sentences stay in summary_json
 -- ($.warnings); window_before_steady_state is 1 when the steady window starts before
 -- steady_from_detected (NULL for cyclic runs).
@@ -110,5 +112,3 @@ CREATE TABLE provenance (
 CREATE INDEX jobs_by_state ON jobs(state);
 CREATE INDEX jobs_by_dependency ON jobs(depends_on);
 CREATE INDEX campaign_jobs_by_job ON campaign_jobs(job_hash);
-
-PRAGMA user_version = 5;

@@ -21,6 +21,7 @@ gtest_discover_tests(gransweep_runner_tests DISCOVERY_TIMEOUT 60
 
 # dem-sweep query, results_by_params and the --where parser.
 target_sources(gransweep_runner_tests PRIVATE test_query.cpp test_query_where.cpp test_point_view.cpp
+                                              test_migrations.cpp
                                               test_hostile_inputs.cpp
                                               test_precision.cpp test_result_columns.cpp)
 

@@ -1,0 +1,4 @@
+-- Schema 3: results columns for the effective sample sizes, mu_stored's std and sem,
+-- steady_from_detected and window_before_steady_state. They are generated result columns
+-- now (runner/result_columns.hpp), which migration 5's hook appends and fills from each
+-- row's summary_json, so this step has nothing of its own left to do.

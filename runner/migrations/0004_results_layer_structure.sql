@@ -1,0 +1,3 @@
+-- Schema 4: results columns for the layer structure (solid_fraction,
+-- coordination_backbone, rattler_fraction). Generated result columns now, appended and
+-- filled by migration 5's hook, so this step has nothing of its own left to do.

@@ -1,0 +1,4 @@
+-- Schema 6: jobs.run_dir is stored relative to the database's directory, so a database
+-- moved or copied with its runs keeps working. The hook rewrites absolute paths inside
+-- that directory (it knows where the database is); paths outside it stay as they were.
+-- hook: relative_run_dirs
