@@ -152,7 +152,7 @@ TEST(Hertz, StableStepUsesTheStiffnessAtTheLargestAcceptedOverlap) {
     const StableStep s = estimate_stable_step(c, p, max_overlap);
     const double k = 2 * c.e_star() * std::sqrt(r * max_overlap * r);
     ASSERT_FALSE(s.modes.empty());
-    EXPECT_EQ(s.modes[0].mode, "normal");
+    EXPECT_EQ(s.modes[0].mode, Spring::kNormal);
     EXPECT_DOUBLE_EQ(s.modes[0].seconds, std::sqrt(mass_of(r) / k));
   }
 }

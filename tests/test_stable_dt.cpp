@@ -23,7 +23,7 @@ TEST(StableStep, PaperRollingStiffnessLimitsTheStep) {
   ContactParams c;  // Table 1: K_r = 1e-2 N m/rad
   const StableStep s = estimate_stable_step(c, two_sizes());
   const double m = mass_of(100e-6), inertia = 0.4 * m * 100e-6 * 100e-6;
-  EXPECT_EQ(s.limiting_mode, "rolling");
+  EXPECT_EQ(s.limiting_mode, Spring::kRolling);
   EXPECT_NEAR(s.dt, std::sqrt(inertia / c.kr), 1e-12 * s.dt);
   // About tenfold below the normal spring, as the paper's parameters imply.
   const double normal = std::sqrt(m / c.ku());
@@ -36,7 +36,7 @@ TEST(StableStep, NormalSpringLimitsWithoutRotationalSprings) {
   c.mu_r = 0;  // rolling and twisting idle
   c.mu_tw = 0;
   const StableStep s = estimate_stable_step(c, two_sizes());
-  EXPECT_EQ(s.limiting_mode, "normal");
+  EXPECT_EQ(s.limiting_mode, Spring::kNormal);
   EXPECT_NEAR(s.dt, std::sqrt(mass_of(100e-6) / c.ku()), 1e-12 * s.dt);
   EXPECT_EQ(s.modes.size(), 2u);  // normal and tangential
 }

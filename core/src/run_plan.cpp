@@ -20,18 +20,23 @@ std::string num(double x) {
 }
 
 // The field that sets the stiffness each stable_dt.hpp mode is the time of.
-std::string stiffness_pointer(const std::string& mode, const ContactParams& c) {
+std::string stiffness_pointer(Spring mode, const ContactParams& c) {
   std::string field;
-  if (mode == "tangential") {
-    TangentialModels::visit(c.tangential_model,
-                            [&](auto m) { field = decltype(m)::type::stiffness_field; });
-  } else if (mode == "rolling") {
-    field = "kr";
-  } else if (mode == "twisting") {
-    field = "ktw";
-  } else {  // normal: for walton_braun the unload stiffness E_r K_n
-    NormalModels::visit(c.normal_model,
-                        [&](auto m) { field = decltype(m)::type::stiffness_field; });
+  switch (mode) {
+    case Spring::kNormal:  // for walton_braun the unload stiffness E_r K_n
+      NormalModels::visit(c.normal_model,
+                          [&](auto m) { field = decltype(m)::type::stiffness_field; });
+      break;
+    case Spring::kTangential:
+      TangentialModels::visit(c.tangential_model,
+                              [&](auto m) { field = decltype(m)::type::stiffness_field; });
+      break;
+    case Spring::kRolling:
+      field = "kr";
+      break;
+    case Spring::kTwisting:
+      field = "ktw";
+      break;
   }
   return "/contact/" + field;
 }
@@ -172,9 +177,10 @@ TimeStep resolve_time_step(const Scene& scene, const Particles& probe) {
   }
   for (const ModeTime& m : stable.modes) {
     if (!positive_finite(m.seconds)) {
-      throw InvalidInput({stiffness_pointer(m.mode, scene.contact) + ": the " + m.mode +
-                          " spring gives a stable step of " + num(m.seconds) +
-                          " s with the smallest particle (" + radius_pointer(scene) +
+      throw InvalidInput({stiffness_pointer(m.mode, scene.contact) + ": the " +
+                          std::string(to_string(m.mode)) + " spring gives a stable step of " +
+                          num(m.seconds) + " s with the smallest particle (" +
+                          radius_pointer(scene) +
                           "); the stiffness (for the normal spring E_r K_n) must be a "
                           "positive finite number"});
     }
@@ -186,8 +192,8 @@ TimeStep resolve_time_step(const Scene& scene, const Particles& probe) {
     const double dt = *scene.time.dt;
     if (dt > stable.dt) {
       why << dt_at << ": " << dt << " s is above the largest stable step " << stable.dt
-          << " s, set by the " << stable.limiting_mode << " spring; use dt <= " << stable.dt
-          << " or dt_safety <= 1";
+          << " s, set by the " << to_string(stable.limiting_mode)
+          << " spring; use dt <= " << stable.dt << " or dt_safety <= 1";
       throw InvalidInput({why.str()});
     }
     return {dt, stable};
@@ -195,7 +201,7 @@ TimeStep resolve_time_step(const Scene& scene, const Particles& probe) {
   if (scene.time.dt_safety > 1.0) {
     why << pointer_for(scene.kind, "dt_safety") << ": " << scene.time.dt_safety
         << " would put dt above the largest stable step " << stable.dt << " s (set by the "
-        << stable.limiting_mode << " spring); allowed range (0, 1]";
+        << to_string(stable.limiting_mode) << " spring); allowed range (0, 1]";
     throw InvalidInput({why.str()});
   }
   return {scene.time.dt_safety * stable.dt, stable};
@@ -205,8 +211,9 @@ std::string describe_time_step(const TimeStep& ts) {
   std::ostringstream line;
   line.precision(4);
   line << "dt " << ts.dt << " s = " << ts.dt / ts.stable.dt << " x stable " << ts.stable.dt
-       << " s (set by the " << ts.stable.limiting_mode << " spring";
-  for (const auto& m : ts.stable.modes) line << "; " << m.mode << " " << m.seconds << " s";
+       << " s (set by the " << to_string(ts.stable.limiting_mode) << " spring";
+  for (const auto& m : ts.stable.modes)
+    line << "; " << to_string(m.mode) << " " << m.seconds << " s";
   line << ")";
   return line.str();
 }

@@ -16,8 +16,8 @@ StableStep estimate_stable_step(const ContactParams& contact, const Particles& p
   const double i_min = *std::min_element(particles.inertia.begin(), particles.inertia.end());
   const double r_min = *std::min_element(particles.r.begin(), particles.r.end());
 
-  StableStep out{std::numeric_limits<double>::infinity(), "", {}};
-  auto consider = [&](const char* mode, double inertia, double stiffness) {
+  StableStep out{std::numeric_limits<double>::infinity(), Spring::kNormal, {}};
+  auto consider = [&](Spring mode, double inertia, double stiffness) {
     const double t = std::sqrt(inertia / stiffness);
     out.modes.push_back({mode, t});
     if (t < out.dt) {
@@ -32,10 +32,10 @@ StableStep estimate_stable_step(const ContactParams& contact, const Particles& p
   TangentialModels::visit(contact.tangential_model, [&](auto model) {
     kt = decltype(model)::type::stable_stiffness(contact, r_min, max_overlap);
   });
-  consider("normal", m_min, kn);
-  if (contact.tangential_acts()) consider("tangential", m_min, 3.5 * kt);
-  if (contact.rolling_acts() && contact.kr > 0) consider("rolling", i_min, contact.kr);
-  if (contact.twisting_acts() && contact.ktw > 0) consider("twisting", i_min, contact.ktw);
+  consider(Spring::kNormal, m_min, kn);
+  if (contact.tangential_acts()) consider(Spring::kTangential, m_min, 3.5 * kt);
+  if (contact.rolling_acts() && contact.kr > 0) consider(Spring::kRolling, i_min, contact.kr);
+  if (contact.twisting_acts() && contact.ktw > 0) consider(Spring::kTwisting, i_min, contact.ktw);
   return out;
 }
 

@@ -41,10 +41,10 @@ nlohmann::json energy_json(const EnergyLedger& l) {
 
 nlohmann::json time_step_json(double dt, const StableStep& stable) {
   nlohmann::json modes = nlohmann::json::object();
-  for (const auto& m : stable.modes) modes[m.mode] = m.seconds;
+  for (const auto& m : stable.modes) modes[std::string(to_string(m.mode))] = m.seconds;
   return {{"dt", dt},
           {"stable_dt", stable.dt},
-          {"limiting_mode", stable.limiting_mode},
+          {"limiting_mode", std::string(to_string(stable.limiting_mode))},
           {"mode_times", modes}};
 }
 

@@ -134,8 +134,8 @@ TEST_P(ContactLawExtremes, FrictionalGasStaysFiniteAndClosesItsLedger) {
   std::printf(
       "E_r %.0f beta %.0f gas (%s-limited): contacts seen %zu, energy lost %.3f, max gain "
       "%.2e, balance error %.2e, sliding share %.3f\n",
-      lc.er, lc.damping, stable.limiting_mode.c_str(), contacts_seen, lost, worst_gain,
-      L.balance_error(), L.dissipated().tangential / (e0 * lost));
+      lc.er, lc.damping, std::string(to_string(stable.limiting_mode)).c_str(), contacts_seen, lost,
+      worst_gain, L.balance_error(), L.dissipated().tangential / (e0 * lost));
   EXPECT_GT(contacts_seen, 200u);
   for (std::size_t p = 0; p < s.particles().size(); ++p) {
     ASSERT_TRUE(std::isfinite(s.particles().v[p].norm() + s.particles().w[p].norm())) << p;

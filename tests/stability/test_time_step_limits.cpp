@@ -127,7 +127,7 @@ TEST_P(StepAtTheLimit, NinetyPercentRunsBoundedAndHundredTenPercentIsRefused) {
   const LimitCase lc = limit_case(GetParam());
   auto [box, particles] = small_gas();
   const StableStep stable = estimate_stable_step(lc.contact, particles);
-  ASSERT_EQ(stable.limiting_mode, lc.mode);
+  ASSERT_EQ(to_string(stable.limiting_mode), lc.mode);
 
   const double dt = 0.9 * stable.dt;
   System s(box, particles, lc.contact, SystemConfig{dt, 0.4 * 80e-6, 0.5});

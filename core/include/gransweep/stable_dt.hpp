@@ -18,19 +18,33 @@
 #include <vector>
 
 #include "gransweep/contact_params.hpp"
+#include "gransweep/energy_modes.hpp"
 #include "gransweep/particles.hpp"
 #include "gransweep/scene.hpp"
 
 namespace gransweep {
 
+// A spring that can set the step: one per contact mode, in the order of the energy
+// modes (energy_modes.hpp), whose names they print with ("rolling").
+enum class Spring { kNormal, kTangential, kRolling, kTwisting };
+
+constexpr std::string_view to_string(Spring s) {
+  return kEnergyModes[static_cast<std::size_t>(s)].name;
+}
+static_assert(kModeCount == 4 && to_string(Spring::kNormal) == "normal" &&
+                  to_string(Spring::kTangential) == "tangential" &&
+                  to_string(Spring::kRolling) == "rolling" &&
+                  to_string(Spring::kTwisting) == "twisting",
+              "Spring follows the energy modes");
+
 struct ModeTime {
-  std::string mode;  // "normal", "tangential", "rolling", "twisting"
+  Spring mode;
   double seconds;
 };
 
 struct StableStep {
   double dt;                    // the smallest of the mode times (s)
-  std::string limiting_mode;    // which spring sets it
+  Spring limiting_mode;         // which spring sets it
   std::vector<ModeTime> modes;  // every acting mode, for the log
 };
 
