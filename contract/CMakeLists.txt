@@ -52,6 +52,7 @@ add_library(gransweep_contract
   src/run_dir_file.cpp
   src/run_outputs.cpp
   src/scene_fields.cpp
+  src/scene_check_frames.cpp
   src/scene_parser.cpp
   src/sha256.cpp
   src/summary_file.cpp

@@ -25,6 +25,7 @@ add_library(gransweep_core
   ${contact_kernel_sources}
   src/compiled_contact_models.cpp
   src/contact_models.cpp
+  src/scene_check.cpp
   src/scene_loader.cpp
   src/layer_structure.cpp
   src/stable_dt.cpp

@@ -36,6 +36,7 @@ add_library(gransweep_runner
   sqlite_statement.cpp
   resolved_scene.cpp
   sweep_spec.cpp
+  run_plan_check.cpp
   precision.cpp
   campaign_db.cpp
   migration.cpp

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <spawn.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,20 +14,59 @@ extern char** environ;
 
 namespace gransweep::runner {
 
-CommandResult run_command(const std::vector<std::string>& argv) {
+namespace {
+
+// A file holding `input`, read from its start: the child's stdin. A file, not a pipe, so
+// that a large input cannot stall against a child that writes before it has read it all.
+int input_file(const std::string& input) {
+  const int fd = ::memfd_create("stdin", MFD_CLOEXEC);
+  if (fd < 0) return -1;
+  std::size_t done = 0;
+  while (done < input.size()) {
+    const ssize_t n = ::write(fd, input.data() + done, input.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ::close(fd);
+      return -1;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::lseek(fd, 0, SEEK_SET) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+}  // namespace
+
+CommandResult run_command(const std::vector<std::string>& argv, const std::string& input) {
   CommandResult r;
+  const int in_fd = input.empty() ? -1 : input_file(input);
+  if (!input.empty() && in_fd < 0) {
+    r.err = std::string("cannot hold the input of ") + argv[0] + ": " + std::strerror(errno);
+    return r;
+  }
   int out_pipe[2], err_pipe[2];
-  if (::pipe2(out_pipe, O_CLOEXEC) != 0) return r;
+  if (::pipe2(out_pipe, O_CLOEXEC) != 0) {
+    if (in_fd >= 0) ::close(in_fd);
+    return r;
+  }
   if (::pipe2(err_pipe, O_CLOEXEC) != 0) {
     ::close(out_pipe[0]);
     ::close(out_pipe[1]);
+    if (in_fd >= 0) ::close(in_fd);
     return r;
   }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, out_pipe[1], STDOUT_FILENO);
   posix_spawn_file_actions_adddup2(&actions, err_pipe[1], STDERR_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  if (in_fd >= 0) {
+    posix_spawn_file_actions_adddup2(&actions, in_fd, STDIN_FILENO);
+  } else {
+    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  }
   // The caller may block signals (the runner blocks SIGCHLD); the child starts clean.
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
@@ -43,6 +83,7 @@ CommandResult run_command(const std::vector<std::string>& argv) {
   posix_spawnattr_destroy(&attr);
   ::close(out_pipe[1]);
   ::close(err_pipe[1]);
+  if (in_fd >= 0) ::close(in_fd);
   if (rc != 0) {
     ::close(out_pipe[0]);
     ::close(err_pipe[0]);

@@ -1,5 +1,5 @@
-// Running a helper program (sbatch, squeue, scancel) with an argv vector: no shell, so
-// no value is ever interpreted as shell syntax.
+// Running a helper program (sbatch, squeue, scancel, dem-run --check-scenes) with an argv vector:
+// no shell, so no value is ever interpreted as shell syntax.
 #pragma once
 
 #include <string>
@@ -12,7 +12,8 @@ struct CommandResult {
   std::string out, err;
 };
 
-// Runs argv[0] (searched on PATH), waits for it, and returns what it wrote.
-CommandResult run_command(const std::vector<std::string>& argv);
+// Runs argv[0] (searched on PATH) with `input` as its stdin, waits for it, and returns
+// what it wrote.
+CommandResult run_command(const std::vector<std::string>& argv, const std::string& input = "");
 
 }  // namespace gransweep::runner

@@ -347,7 +347,8 @@ std::string product_phrase(const std::vector<Axis>& grid, std::size_t zip_length
 
 }  // namespace
 
-Sweep load_sweep_text(const std::string& text, const std::string& spec_dir_text) {
+Sweep load_sweep_text(const std::string& text, const std::string& spec_dir_text,
+                      const RunPlanCheck& check_run_plan) {
   const fs::path spec_dir = absolute_dir(spec_dir_text);
   Json spec = parse_spec(text);
   Errors errors;
@@ -437,7 +438,14 @@ Sweep load_sweep_text(const std::string& text, const std::string& spec_dir_text)
 
   // Odometer over the grid axes and the zip axis; the repeats run innermost.
   std::vector<std::size_t> index(grid.size(), 0);
-  std::map<std::string, Json> point_of_hash;  // each job's first point
+  std::map<std::string, std::size_t> job_of_hash;  // into sweep.jobs
+  // Every point that made a job, for the run plan's errors (checked once all are made).
+  struct Point {
+    std::size_t job;
+    std::vector<Setting> settings;
+    std::optional<std::uint64_t> seed;
+  };
+  std::vector<Point> points;
   const std::size_t zip_count = zip_length > 0 ? zip_length : 1;
   for (bool more = true; more && !errors.full();) {
     for (std::size_t z = 0; z < zip_count && !errors.full(); ++z) {
@@ -482,10 +490,12 @@ Sweep load_sweep_text(const std::string& text, const std::string& spec_dir_text)
           if (seed) params["/specimen/seed"] = *seed;
           SweepJob job = make_job(job_scene.dump(), base.source_dir, std::move(params));
           ++sweep.points;
-          if (auto [first, fresh] = point_of_hash.emplace(job.hash, job.params); fresh) {
+          const auto [first, fresh] = job_of_hash.emplace(job.hash, sweep.jobs.size());
+          points.push_back({first->second, settings, seed});
+          if (fresh) {
             sweep.jobs.push_back(std::move(job));
           } else {
-            sweep.merged.push_back(merged_point(job.params, first->second));
+            sweep.merged.push_back(merged_point(job.params, sweep.jobs[first->second].params));
           }
         } catch (const InvalidInput& e) {
           const bool schema = !validate_against_schema(job_scene, schemas::kSceneSchema).empty();
@@ -504,6 +514,26 @@ Sweep load_sweep_text(const std::string& text, const std::string& spec_dir_text)
     }
   }
   errors.raise_if_any();
+  if (check_run_plan) {
+    // Once for all the distinct scenes, and the base, to tell a point's problem from the
+    // base's own as base_valid does; each point's lines are placed as a parse error's.
+    std::vector<std::string> texts;
+    for (const SweepJob& job : sweep.jobs) texts.push_back(job.scene_text);
+    const bool base_parses = base_valid();
+    if (base_parses) {
+      texts.push_back(canonical_scene_text(parse_scene_text(base.scene.dump(), base.source_dir)));
+    }
+    const std::vector<std::vector<std::string>> answers = check_run_plan(texts);
+    const bool base_runs = base_parses && answers.back().empty();
+    for (const Point& p : points) {
+      if (errors.full()) break;
+      if (answers[p.job].empty()) continue;
+      attribute(
+          answers[p.job], /*schema=*/false, repeats_at, p.settings, p.seed,
+          [base_runs]() { return base_runs; }, errors);
+    }
+    errors.raise_if_any();
+  }
   return sweep;
 }
 
@@ -520,12 +550,12 @@ SweepJob make_job(const std::string& scene_text, const std::string& source_dir, 
   return job;
 }
 
-Sweep load_sweep_file(const std::string& path) {
+Sweep load_sweep_file(const std::string& path, const RunPlanCheck& check_run_plan) {
   const std::string text = read_file(path, "/", "sweep spec file");
   std::error_code ec;
   fs::path dir = fs::absolute(path, ec).parent_path();
   if (ec) dir = fs::path(path).parent_path();
-  return load_sweep_text(text, dir.lexically_normal().string());
+  return load_sweep_text(text, dir.lexically_normal().string(), check_run_plan);
 }
 
 }  // namespace gransweep::runner

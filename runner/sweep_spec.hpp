@@ -6,12 +6,15 @@
 //   /grid/~1contact~1mu_p/2: -0.1 is rejected by the scene schema: /contact/mu_p: ...
 //   /max_jobs: the spec expands to 12000 jobs (grid 100 x 120), above max_jobs = 10000
 // and every expanded scene is validated (parse_scene_text, scene_data.hpp) before a sweep
-// is returned: everything but the run plan (the time step against the stable step, the
-// step counts, a free scene's energies and overlaps), which needs the kernel; dem-run
-// checks that before any work and fails such a job with exit 2, not retried.
+// is returned. The run plan (the time step against the stable step, the step counts, a
+// free scene's energies and overlaps) needs the kernel: given a RunPlanCheck (dem-sweep
+// submit's asks dem-run, run_plan_check.hpp), the distinct scenes go to it once, after
+// every other check has passed, and its errors are placed on spec pointers alike, e.g.
+//   /grid/~1loading~1shear_velocity/1: 1e-09 makes the scene invalid: /loading/shear_velocity: ...
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -49,11 +52,16 @@ struct Sweep {
 
 constexpr long long kDefaultMaxJobs = 10000;
 
+// The run plan's error lines of each scene text, in order ([] when it can run).
+using RunPlanCheck =
+    std::function<std::vector<std::vector<std::string>>(const std::vector<std::string>&)>;
+
 // Throws gransweep::InvalidInput (one line per problem, each naming a spec pointer).
 // spec_dir: the directory a relative base path (and an inline base's relative
-// specimen.file) resolves against.
-Sweep load_sweep_text(const std::string& text, const std::string& spec_dir);
-Sweep load_sweep_file(const std::string& path);
+// specimen.file) resolves against. Without check_run_plan the run plan is not checked.
+Sweep load_sweep_text(const std::string& text, const std::string& spec_dir,
+                      const RunPlanCheck& check_run_plan = {});
+Sweep load_sweep_file(const std::string& path, const RunPlanCheck& check_run_plan = {});
 
 // The job of one scene document (validated, resolved, hashed, with its shared specimen
 // job when it has one) and the swept values that made it. Throws InvalidInput.

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "gransweep/json_schema.hpp"
+#include "gransweep/scene_check_frames.hpp"
 #include "gransweep/series_file.hpp"
 #include "gransweep/summary.hpp"
 #include "scratch_dir.hpp"
@@ -128,6 +129,37 @@ TEST(DemRunCli, RunLongerThanTheStepCapIsRefused) {
       << o.err;
   EXPECT_NE(o.err.find("above the limit of 1e+10 steps per run"), std::string::npos) << o.err;
   EXPECT_FALSE(fs::exists(dir / "run" / "summary.json"));
+}
+
+// --check-scenes answers each framed scene in order, as a run would load it: [] for one
+// that can run, the run plan's lines for one that cannot (the step cap), the contract's
+// for one that does not parse; a malformed frame is exit 2.
+TEST(DemRunCli, CheckScenesAnswersEachFramedSceneInOrder) {
+  const ScratchDir scratch("cli");
+  const fs::path& dir = scratch.path();
+  nlohmann::json too_long = pair_scene();
+  too_long["time"] = {{"duration", 1e3}};
+  const std::vector<std::string> scenes = {pair_scene().dump(), too_long.dump(1),
+                                           R"({"kind":"simple_shear","colour":1})"};
+  std::ofstream(dir / "request") << gransweep::scene_check_request(scenes);
+  const fs::path answers = dir / "answers";
+  Outcome o =
+      dem_run("--check-scenes <" + (dir / "request").string() + " >" + answers.string(), dir);
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto got = gransweep::read_scene_check_answers(read_file(answers), scenes.size());
+  EXPECT_TRUE(got[0].empty());
+  ASSERT_EQ(got[1].size(), 1u);
+  EXPECT_EQ(got[1][0].rfind("/time/duration: time.duration 1000 s takes ", 0), 0u) << got[1][0];
+  EXPECT_NE(got[1][0].find("above the limit of 1e+10 steps per run"), std::string::npos);
+  ASSERT_FALSE(got[2].empty());
+  EXPECT_EQ(got[2][0].rfind("/colour: unknown key", 0), 0u) << got[2][0];
+
+  std::ofstream(dir / "short") << "100\n{}";
+  o = dem_run("--check-scenes <" + (dir / "short").string() + " >" + answers.string(), dir);
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find("error: --check-scenes: the input ends inside a scene of 100 bytes"),
+            std::string::npos)
+      << o.err;
 }
 
 TEST(DemRunCli, ViolentImpactStopsWithExitThreeNamingStepAndParticles) {

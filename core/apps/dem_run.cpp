@@ -3,6 +3,8 @@
 //   dem-run --resume DIR [--threads N] [--quiet]     (continue from DIR/checkpoint.h5)
 //   dem-run SCENE.json --out DIR --prepare-only      (simple_shear: the specimen only)
 //   dem-run --continue DIR --to-strain S | --to-cycles N   (go on to more strain or cycles)
+//   dem-run --check-scenes < FRAMES      (check scenes as a run would load them, one answer
+//                                          line each; gransweep/scene_check_frames.hpp)
 // Progress and a closing "done: ... wrote DIR/summary.json" line go to stderr (not with
 // --quiet); results do not depend on them.
 // Exit codes: 0 done, 2 invalid input, 3 numerical failure, 1 anything else.
@@ -30,6 +32,7 @@
 #include "gransweep/run_dir_names.hpp"
 #include "gransweep/run_limits.hpp"
 #include "gransweep/scene.hpp"
+#include "gransweep/scene_check.hpp"
 #include "gransweep/shear_run.hpp"
 #include "gransweep/summary.hpp"
 
@@ -91,6 +94,13 @@ int main(int argc, char** argv) {
   bool prepare_only = false;
   app.add_flag("--prepare-only", prepare_only,
                "simple_shear: prepare and save the specimen (specimen.h5), do not shear");
+  bool check_only = false;
+  app.add_flag("--check-scenes", check_only,
+               "read framed scene texts from stdin, write one line per scene: a JSON array of "
+               "its errors, [] when it can run (dem-sweep submit)")
+      ->excludes(scene_opt)
+      ->excludes(resume_opt)
+      ->excludes(continue_opt);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -98,6 +108,15 @@ int main(int argc, char** argv) {
     return code == 0 ? exit_code::kDone : exit_code::kInvalidInput;
   }
   if (threads > 0) omp_set_num_threads(threads);
+  if (check_only) {
+    try {
+      gransweep::check_scenes(std::cin, std::cout);
+      return exit_code::kDone;
+    } catch (const gransweep::InvalidInput& e) {
+      for (const auto& line : e.errors()) std::cerr << "error: " << line << "\n";
+      return exit_code::kInvalidInput;
+    }
+  }
   if (scene_path.empty() && resume_dir.empty() && continue_dir.empty()) {
     std::cerr << "error: give a SCENE with --out DIR, --resume DIR or --continue DIR\n";
     return exit_code::kInvalidInput;

@@ -1,6 +1,6 @@
 // dem-sweep: campaigns of dem-run jobs in an SQLite database.
 //
-//   dem-sweep submit SPEC --db FILE [--rerun-stale]
+//   dem-sweep submit SPEC --db FILE [--rerun-stale] [--dem-run PATH]
 //   dem-sweep status --db FILE
 //   dem-sweep query --db FILE [--campaign ID] [--where COND] [--columns a,b,c]
 //                   [--format table|csv|json]      (runner/query_command.hpp)
@@ -8,11 +8,13 @@
 //   dem-sweep serve --db FILE [--port P] [--host H] (runner/serve_command.hpp)
 //
 // Exit codes: 0 done, 2 invalid input (the spec, the options, a missing database), 1
-// anything else (e.g. a damaged, foreign or read-only database); run adds 75 (the
-// database's file system is full) and 130 (stopped by a signal). An invalid spec prints
-// one line per error, each naming the JSON pointer of the spec field at fault, and
-// leaves the database untouched (not even created). Everything printed from an input
-// or the database is bounded and printable (gransweep/message_text.hpp).
+// anything else (e.g. a damaged, foreign or read-only database; submit: no dem-run to
+// check the run plan with, or it failed); run adds 75 (the database's file system is
+// full) and 130 (stopped by a signal). An invalid spec, its run plan included (checked by
+// one dem-run --check-scenes for all its distinct scenes, run_plan_check.hpp), prints one
+// line per error, each naming the JSON pointer of the spec field at fault, and leaves the
+// database untouched (not even created), as does exit 1 of submit. Everything printed
+// from an input or the database is bounded and printable (gransweep/message_text.hpp).
 #include <sys/stat.h>
 
 #include <CLI/CLI.hpp>
@@ -23,6 +25,7 @@
 #include <set>
 
 #include "campaign_db.hpp"
+#include "executor.hpp"
 #include "executor_command.hpp"
 #include "gransweep/errors.hpp"
 #include "gransweep/exit_codes.hpp"
@@ -31,6 +34,7 @@
 #include "precision.hpp"
 #include "query_command.hpp"
 #include "results_view.hpp"
+#include "run_plan_check.hpp"
 #include "serve_command.hpp"
 #include "slurm_executor.hpp"
 #include "sweep_spec.hpp"
@@ -54,9 +58,13 @@ void print_merged(const std::vector<MergedPoint>& merged, std::ostream& out) {
   if (merged.size() > kShown) out << "    ... and " << merged.size() - kShown << " more\n";
 }
 
-int submit(const std::string& spec_path, const std::string& db_path, bool rerun_stale) {
-  // Everything is expanded and validated before the database is opened.
-  const Sweep sweep = load_sweep_file(spec_path);
+int submit(const std::string& spec_path, const std::string& db_path, bool rerun_stale,
+           const std::string& dem_run_option) {
+  // Everything is expanded and validated, the run plan by dem-run, before the database is
+  // opened. dem-run is looked for only when the rest of the spec is valid.
+  const Sweep sweep = load_sweep_file(spec_path, [&](const std::vector<std::string>& scenes) {
+    return check_run_plans(find_dem_run(dem_run_option), scenes);
+  });
   CampaignDb db = CampaignDb::open(db_path);
   const SubmitCounts c = db.submit(sweep, rerun_stale);
   refresh_results_view(db.handle());  // the swept parameters may have grown
@@ -202,6 +210,9 @@ int main(int argc, char** argv) {
   submit_cmd->add_option("--db", db_path, "campaign database (created when missing)")->required();
   submit_cmd->add_flag("--rerun-stale", rerun_stale,
                        "queue again the done jobs whose results came from another code version");
+  std::string dem_run;
+  submit_cmd->add_option("--dem-run", dem_run,
+                         "the dem-run that checks the scenes' run plan (default: found as by run)");
 
   CLI::App* status_cmd =
       app.add_subcommand("status", "per-campaign job counts, failures and steady-window warnings");
@@ -243,7 +254,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*submit_cmd) return submit(spec_path, db_path, rerun_stale);
+    if (*submit_cmd) return submit(spec_path, db_path, rerun_stale, dem_run);
     if (*status_cmd) return status(db_path);
   } catch (const gransweep::InvalidInput& e) {
     // Each value in a line is bounded where it is echoed; the whole line is bounded here.

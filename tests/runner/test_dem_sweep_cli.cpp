@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "campaign_db.hpp"
+#include "gransweep/errors.hpp"
+#include "gransweep/scene.hpp"
 #include "runner_test_support.hpp"
 
 namespace {
@@ -416,4 +418,122 @@ TEST(DemSweepSubmit, MergedPointsAreNamedWithThePointerThatCollapsedThem) {
                        R"(resolves to the same scene))"),
             std::string::npos)
       << r.out;
+}
+
+namespace {
+
+// The run plan's error for a scene, as dem-run gives it when it loads the scene (the
+// kernel's check, linked by this test only).
+std::string kernel_error(const std::string& scene) {
+  try {
+    gransweep::load_scene_text(scene);
+  } catch (const gransweep::InvalidInput& e) {
+    return e.errors().at(0);
+  }
+  ADD_FAILURE() << "the kernel accepts " << scene;
+  return "";
+}
+
+// A --dem-run that records each start in `log`, then is the real dem-run.
+fs::path counting_dem_run(const ScratchDir& dir, const fs::path& log) {
+  const fs::path script = dir / "counting-dem-run";
+  write_file(script, "#!/bin/sh\necho started >> " + quoted(log.string()) + "\nexec " +
+                         quoted(DEM_RUN_PATH) + " \"$@\"\n");
+  fs::permissions(script, fs::perms::owner_all);
+  return script;
+}
+
+}  // namespace
+
+// A point that the contract accepts but whose run plan dem-run refuses (too many steps,
+// a dt above the stable step) fails the submit with the kernel's own line, placed on the
+// spec pointer and value of the point, exit 2, the database untouched; one dem-run checks
+// all the distinct scenes of a submit.
+TEST(DemSweepSubmit, RunPlanRefusalsExit2NamingThePointAndLeaveTheDbUnchanged) {
+  ScratchDir dir;
+  const fs::path db_path = dir / "c.db";
+  const fs::path log = dir / "starts.log";
+  const std::string dem_run = " --dem-run " + quoted(counting_dem_run(dir, log).string());
+  write_file(dir / "good.json", spec("good", R"(,"grid":{"/contact/mu_p":[0.1,0.4,0.8]})"));
+  auto r = dem_sweep("submit " + quoted((dir / "good.json").string()) + " --db " +
+                         quoted(db_path.string()) + dem_run,
+                     dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("3 jobs (3 new"), std::string::npos) << r.out;
+  EXPECT_EQ(read_file(log), "started\n");  // once for the three scenes
+  const std::string before = read_file(db_path);
+
+  const std::string slow = R"({"kind":"simple_shear","specimen":{"scale":0.03},)"
+                           R"("loading":{"shear_velocity":1e-09}})";
+  const std::string stiff_dt = R"({"kind":"simple_shear","specimen":{"scale":0.03},)"
+                               R"("numerics":{"dt":1e-05}})";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {spec("x", R"(,"grid":{"/loading/shear_velocity":[0.01,1e-9],"/contact/mu_p":[0.2,0.3]})"),
+       "/grid/~1loading~1shear_velocity/1: 1e-09 makes the scene invalid: " + kernel_error(slow)},
+      {spec("x", R"(,"grid":{"/numerics/dt":[1e-9,1e-5]},"repeats":2)"),
+       "/grid/~1numerics~1dt/1: 1e-05 makes the scene invalid: " + kernel_error(stiff_dt)},
+      {R"({"name":"x","base":)" + slow + R"(,"grid":{"/contact/mu_p":[0.2,0.3]}})",
+       "/base: " + kernel_error(slow)},
+  };
+  for (const auto& [text, expected] : cases) {
+    write_file(dir / "bad.json", text);
+    for (const fs::path& db : {db_path, dir / "never.db"}) {
+      fs::remove(log);
+      r = dem_sweep("submit " + quoted((dir / "bad.json").string()) + " --db " +
+                        quoted(db.string()) + dem_run,
+                    dir.path());
+      EXPECT_EQ(r.exit_code, 2) << text;
+      EXPECT_EQ(r.err, "error: " + expected + "\n") << text;
+      EXPECT_TRUE(r.out.empty()) << r.out;
+      EXPECT_EQ(read_file(log), "started\n") << text;
+    }
+    EXPECT_EQ(read_file(db_path), before) << text;
+    EXPECT_FALSE(fs::exists(dir / "c.db-wal")) << text;
+    EXPECT_FALSE(fs::exists(dir / "never.db")) << text;
+  }
+}
+
+// Without a dem-run that answers (none at the path given, one that fails), submit cannot
+// check the run plan: exit 1 naming the dem-run, the database untouched. A spec invalid
+// otherwise is still exit 2 without starting any dem-run.
+TEST(DemSweepSubmit, WithoutAWorkingDemRunSubmitExits1AndLeavesTheDbUnchanged) {
+  ScratchDir dir;
+  const fs::path db_path = dir / "c.db";
+  write_file(dir / "a.json", spec("a", R"(,"grid":{"/contact/mu_p":[0.1,0.4]})"));
+  ASSERT_EQ(
+      dem_sweep("submit " + quoted((dir / "a.json").string()) + " --db " + quoted(db_path.string()),
+                dir.path())
+          .exit_code,
+      0);
+  const std::string before = read_file(db_path);
+  write_file(dir / "b.json", spec("b", R"(,"grid":{"/contact/mu_p":[0.2]})"));
+  write_file(dir / "garbling", "#!/bin/sh\necho '{\"ok\": true}'\n");
+  fs::permissions(dir / "garbling", fs::perms::owner_all);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {(dir / "no-such-dem-run").string(), "not an executable file"},
+      {"/bin/false",
+       "error: cannot check the scenes' run plan: /bin/false --check-scenes exited "
+       "with status 1"},
+      {(dir / "garbling").string(),
+       "--check-scenes answered wrongly: answer 1 is not a JSON "
+       "array of strings"},
+  };
+  for (const auto& [dem_run, expected] : cases) {
+    for (const fs::path& db : {db_path, dir / "never.db"}) {
+      const auto r = dem_sweep("submit " + quoted((dir / "b.json").string()) + " --db " +
+                                   quoted(db.string()) + " --dem-run " + quoted(dem_run),
+                               dir.path());
+      EXPECT_EQ(r.exit_code, 1) << dem_run;
+      EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+      EXPECT_TRUE(r.out.empty()) << r.out;
+    }
+    EXPECT_EQ(read_file(db_path), before) << dem_run;
+    EXPECT_FALSE(fs::exists(dir / "never.db")) << dem_run;
+  }
+  write_file(dir / "bad.json", spec("bad", R"(,"grid":{"/contact/mu_p":[-0.1]})"));
+  const auto r = dem_sweep("submit " + quoted((dir / "bad.json").string()) + " --db " +
+                               quoted(db_path.string()) + " --dem-run /bin/false",
+                           dir.path());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("/grid/~1contact~1mu_p/0: -0.1 is rejected"), std::string::npos) << r.err;
 }

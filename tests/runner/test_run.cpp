@@ -571,7 +571,7 @@ TEST(DemSweepRun, SecondRunnerRefuses) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
-// (d) Exit 2 (a dt above the stable step passes the schema, dem-run refuses it) is
+// (d) Exit 2 (a specimen file that is not one passes submit, dem-run refuses it) is
 // deterministic: failed at once, not retried, the stderr tail kept; retry re-queues it.
 TEST(DemSweepRun, InvalidJobFailsAndRetryRequeues) {
   ScratchDir dir;
