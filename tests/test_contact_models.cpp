@@ -55,7 +55,7 @@ TEST(ContactModels, SchemaEnumsAreTheRegistrysNames) {
 }
 
 // The schema's contact keys are the model selectors, the law's own damping, and exactly the
-// keys the models declare (model_params.hpp): a model's new key must reach the schema, and
+// keys the models declare (contact_model_table.hpp): a model's new key must reach the schema, and
 // a schema key no model reads would be accepted and ignored everywhere.
 TEST(ContactModels, SchemaContactKeysAreTheModelsDeclarations) {
   const Json schema = Json::parse(schemas::kSceneSchema);
@@ -152,7 +152,7 @@ TEST(Hertz, StableStepUsesTheStiffnessAtTheLargestAcceptedOverlap) {
     const StableStep s = estimate_stable_step(c, p, max_overlap);
     const double k = 2 * c.e_star() * std::sqrt(r * max_overlap * r);
     ASSERT_FALSE(s.modes.empty());
-    EXPECT_EQ(s.modes[0].mode, "normal");
+    EXPECT_EQ(s.modes[0].mode, Spring::kNormal);
     EXPECT_DOUBLE_EQ(s.modes[0].seconds, std::sqrt(mass_of(r) / k));
   }
 }
