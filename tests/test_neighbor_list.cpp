@@ -76,17 +76,22 @@ TEST(NeighborList, TinyPeriodicBoxWithFewCellsPerAxis) {
 namespace gransweep::testing {
 namespace {
 
+// 3000 resting spheres of 60-120 um at solid fraction 0.3.
+auto resting_gas(unsigned seed) {
+  return make_gas({.count = 3000,
+                   .r_min = 60e-6,
+                   .r_max = 120e-6,
+                   .solid_fraction = 0.3,
+                   .speed = 0.0,
+                   .spin = 0.0,
+                   .seed = seed});
+}
+
 // A rebuild carries every listed pair's state over by (i, j), starts new pairs fresh,
 // counts the touching pairs that left, and keeps the compact index arrays in step with
-// the list. Above kParallelMin particles, so the rows merge on several threads.
+// the list. Above kParallelMin particles, so the partners are found on several threads.
 TEST(NeighborList, RebuildCarriesStatesByPairAndCountsDroppedLoadedPairs) {
-  auto [box, particles] = make_gas({.count = 3000,
-                                    .r_min = 60e-6,
-                                    .r_max = 120e-6,
-                                    .solid_fraction = 0.3,
-                                    .speed = 0.0,
-                                    .spin = 0.0,
-                                    .seed = 5});
+  auto [box, particles] = resting_gas(5);
   NeighborList list(40e-6);
   list.rebuild(box, particles);
   // Mark each listed pair by its indices; every third one as touching.
@@ -147,6 +152,74 @@ TEST(NeighborList, RebuildCarriesStatesByPairAndCountsDroppedLoadedPairs) {
       ASSERT_EQ(contacts[list.b_contacts()[e]].j, static_cast<int>(p));
   }
   EXPECT_EQ(list.b_offset().back(), contacts.size());
+}
+
+// A rebuild rewrites the list in place: while the new list fits the capacity, there is no
+// second list (the records stay where they are, so peak memory is one list). A list that
+// outgrows it is reallocated once, with contact_list_capacity to spare, and still carries
+// every state.
+TEST(NeighborList, RebuildsInPlaceAndGrowsBeyondItsCapacityKeepingStates) {
+  auto [box, particles] = resting_gas(6);
+  NeighborList list(40e-6);
+  list.rebuild(box, particles);
+  ASSERT_GE(list.contacts().capacity(), contact_list_capacity(list.contacts().size()));
+  const auto mark = [](const Contact& k) { return 1e6 * k.i + k.j; };
+  const auto mark_all = [&] {
+    for (Contact& k : list.contacts()) k.state.delta_max = mark(k);
+  };
+  const auto expect_marks_carried = [&](const std::set<std::pair<int, int>>& before) {
+    std::size_t kept = 0, fresh = 0, wrong = 0;
+    for (const Contact& k : list.contacts()) {
+      if (before.count({k.i, k.j})) {
+        ++kept;
+        wrong += k.state.delta_max != mark(k);
+      } else {
+        ++fresh;
+        wrong += k.state.delta_max != 0.0;
+      }
+    }
+    EXPECT_EQ(wrong, 0u) << "states not carried by their pair";
+    return std::pair(kept, fresh);
+  };
+  const auto pairs_now = [&] {
+    std::set<std::pair<int, int>> out;
+    for (const Contact& k : list.contacts()) out.insert({k.i, k.j});
+    return out;
+  };
+
+  // Small moves: a few pairs in and out, within the capacity: the same memory.
+  mark_all();
+  auto before = pairs_now();
+  const Contact* const where = list.contacts().data();
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-4e-6, 4e-6);
+  for (auto& x : particles.x) {
+    x += Vec3(u(rng), u(rng), u(rng));
+    box.wrap(x);
+  }
+  list.rebuild(box, particles);
+  ASSERT_LE(list.contacts().size(), list.contacts().capacity());
+  EXPECT_EQ(list.contacts().data(), where);
+  const auto [kept, fresh] = expect_marks_carried(before);
+  EXPECT_GT(kept, 1000u);
+  EXPECT_GT(fresh, 0u);
+
+  // Compress the packing by 8 %: about a quarter more pairs, beyond the capacity.
+  mark_all();
+  before = pairs_now();
+  const std::size_t size_before = list.contacts().size();
+  const std::size_t capacity_before = list.contacts().capacity();
+  box.size *= 0.92;
+  for (auto& x : particles.x) x *= 0.92;
+  list.rebuild(box, particles);
+  ASSERT_GT(list.contacts().size(), capacity_before) << size_before;
+  EXPECT_GE(list.contacts().capacity(), contact_list_capacity(list.contacts().size()));
+  const auto [kept2, fresh2] = expect_marks_carried(before);
+  EXPECT_EQ(kept2, size_before);  // compression loses no pair
+  EXPECT_GT(fresh2, size_before / 10);
+  EXPECT_TRUE(std::is_sorted(
+      list.contacts().begin(), list.contacts().end(),
+      [](const auto& a, const auto& b) { return std::pair(a.i, a.j) < std::pair(b.i, b.j); }));
 }
 
 }  // namespace

@@ -134,51 +134,56 @@ std::size_t NeighborList::rebuild(const Box& box, const Particles& particles,
       cell_items[fill[cell_of[p]]++] = static_cast<std::uint32_t>(p);
   }
 
-  // Neighbours j > i of each particle, sorted, found independently per particle. The
-  // lists are kept from build to build, so after the first few no allocation is left.
-  // Bounded: past kMaxNeighboursOfOneParticle partners of one particle, or
-  // kMaxContactsPerParticle pairs per particle in all, the build stops (coincident
-  // particles would otherwise list every pair).
-  auto& partners = partners_scratch_;
-  partners.resize(n);
+  // Neighbours j > i of each particle, sorted, found independently per particle and
+  // written chunk by chunk (kRebuildChunk particles): each chunk's partner lists lie end
+  // to end in one buffer, kept from build to build, so after the first few no allocation
+  // is left and the partners cost 4 bytes per pair. Bounded: past
+  // kMaxNeighboursOfOneParticle partners of one particle, or kMaxContactsPerParticle
+  // pairs per particle in all, the build stops (coincident particles would otherwise
+  // list every pair).
+  const std::size_t chunks = (n + kRebuildChunk - 1) / kRebuildChunk;
+  chunk_partners_.resize(chunks);
+  std::vector<std::uint32_t> row(n + 1, 0);  // partner counts first, then row offsets
   const std::size_t budget = static_cast<std::size_t>(kMaxContactsPerParticle) * (n + 1);
   std::atomic<std::size_t> listed{0};
   std::atomic<bool> overflow{false};
-#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
-  for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-    if (overflow.load(std::memory_order_relaxed)) {
-      partners[i].clear();
-      continue;
-    }
-    const Vec3& xi = particles.x[i];
-    const bool i_free = group == nullptr || (*group)[i] == 0;
-    std::array<std::array<int, 3>, 3> near;
-    std::array<int, 3> count;
-    for (int k = 0; k < 3; ++k)
-      count[k] = neighbour_cells(grid, box, k, grid.axis_index(k, xi[k]), near[k]);
-    auto& mine = partners[i];
+#pragma omp parallel for schedule(dynamic, 1) if (n > kParallelMin)
+  for (std::int64_t chunk = 0; chunk < static_cast<std::int64_t>(chunks); ++chunk) {
+    auto& mine = chunk_partners_[chunk];
     mine.clear();
-    // False as soon as this particle alone has more partners than any sphere can have.
-    auto collect = [&] {
-      for (int c = 0; c < count[2]; ++c)
-        for (int b = 0; b < count[1]; ++b)
-          for (int a = 0; a < count[0]; ++a) {
-            const int cell = grid.linear(near[0][a], near[1][b], near[2][c]);
-            for (std::uint32_t q = cell_start[cell]; q < cell_start[cell + 1]; ++q) {
-              const std::int32_t j = static_cast<std::int32_t>(cell_items[q]);
-              if (j <= i || (!i_free && (*group)[j] != 0)) continue;
-              const double cutoff = particles.r[i] + particles.r[j] + skin_;
-              if (box.min_image(xi - particles.x[j]).squaredNorm() < cutoff * cutoff) {
-                mine.push_back(j);
-                if (mine.size() > static_cast<std::size_t>(kMaxNeighboursOfOneParticle))
-                  return false;
+    const std::size_t first = static_cast<std::size_t>(chunk) * kRebuildChunk;
+    const std::size_t last = std::min(n, first + kRebuildChunk);
+    for (std::size_t i = first; i < last && !overflow.load(std::memory_order_relaxed); ++i) {
+      const Vec3& xi = particles.x[i];
+      const bool i_free = group == nullptr || (*group)[i] == 0;
+      std::array<std::array<int, 3>, 3> near;
+      std::array<int, 3> count;
+      for (int k = 0; k < 3; ++k)
+        count[k] = neighbour_cells(grid, box, k, grid.axis_index(k, xi[k]), near[k]);
+      const std::size_t start = mine.size();
+      // False as soon as this particle alone has more partners than any sphere can have.
+      auto collect = [&] {
+        for (int c = 0; c < count[2]; ++c)
+          for (int b = 0; b < count[1]; ++b)
+            for (int a = 0; a < count[0]; ++a) {
+              const int cell = grid.linear(near[0][a], near[1][b], near[2][c]);
+              for (std::uint32_t q = cell_start[cell]; q < cell_start[cell + 1]; ++q) {
+                const std::int32_t j = static_cast<std::int32_t>(cell_items[q]);
+                if (j <= static_cast<std::int64_t>(i) || (!i_free && (*group)[j] != 0)) continue;
+                const double cutoff = particles.r[i] + particles.r[j] + skin_;
+                if (box.min_image(xi - particles.x[j]).squaredNorm() < cutoff * cutoff) {
+                  mine.push_back(j);
+                  if (mine.size() - start > static_cast<std::size_t>(kMaxNeighboursOfOneParticle))
+                    return false;
+                }
               }
             }
-          }
-      return true;
-    };
-    if (!collect()) overflow.store(true, std::memory_order_relaxed);
-    std::sort(mine.begin(), mine.end());
+        return true;
+      };
+      if (!collect()) overflow.store(true, std::memory_order_relaxed);
+      std::sort(mine.begin() + static_cast<std::ptrdiff_t>(start), mine.end());
+      row[i + 1] = static_cast<std::uint32_t>(mine.size() - start);
+    }
     if (listed.fetch_add(mine.size(), std::memory_order_relaxed) + mine.size() > budget)
       overflow.store(true, std::memory_order_relaxed);
   }
@@ -186,69 +191,82 @@ std::size_t NeighborList::rebuild(const Box& box, const Particles& particles,
     // A particle listed with more partners than the average allows (one exists, since
     // the total passed n times that).
     for (std::size_t i = 0; i < n; ++i) {
-      if (partners[i].size() > static_cast<std::size_t>(kMaxContactsPerParticle))
-        throw NeighbourOverflow(static_cast<std::int64_t>(i), partners[i].size(), n);
+      if (row[i + 1] > static_cast<std::size_t>(kMaxContactsPerParticle))
+        throw NeighbourOverflow(static_cast<std::int64_t>(i), row[i + 1], n);
     }
-    throw NeighbourOverflow(0, partners[0].size(), n);
+    throw NeighbourOverflow(0, row[1], n);
   }
+  for (std::size_t i = 0; i < n; ++i) row[i + 1] += row[i];
+  const std::size_t pairs = row[n];
+  // The sorted partners of particle i.
+  const auto partners_of = [&](std::size_t i) {
+    const std::size_t chunk = i / kRebuildChunk;
+    return chunk_partners_[chunk].data() + (row[i] - row[chunk * kRebuildChunk]);
+  };
 
-  // The new list in (i, j) order, row by row in parallel: each row merges its sorted
-  // partners with the same row of the old list, carrying over the state of pairs that
-  // stay listed. It is written into the spare list, whose memory is mapped already.
-  std::vector<std::uint32_t> row(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    row[i + 1] = row[i] + static_cast<std::uint32_t>(partners[i].size());
+  // The new list in (i, j) order, in place: no second list, so a rebuild needs no more
+  // memory than the list it leaves. First the pairs that stay listed move down to the
+  // front, in order (each row merged with its sorted partners), then, from the back,
+  // every record moves up to its new place and the new pairs get a fresh state. Both
+  // passes only ever write where nothing unread is left.
   const bool old_rows = row_offset_.size() == n + 1;
-  std::vector<Contact>& fresh = spare_contacts_;
-  fresh.resize(row[n]);
-  partner_.resize(row[n]);
-  owner_.resize(row[n]);
-  touching_.resize(row[n]);
-  std::size_t dropped_with_load = 0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : dropped_with_load) \
-    if (n > kParallelMin)
-  for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-    std::uint32_t old = old_rows ? row_offset_[i] : 0;
-    const std::uint32_t old_end = old_rows ? row_offset_[i + 1] : 0;
-    std::uint32_t c = row[i];
-    for (const std::int32_t j : partners[i]) {
-      while (old < old_end && contacts_[old].j < j) {
-        if (contacts_[old].state.touching) ++dropped_with_load;
-        ++old;
+  std::size_t kept = 0, dropped_with_load = 0;
+  for (std::size_t i = 0; old_rows && i < n; ++i) {
+    const std::int32_t* p = partners_of(i);
+    const std::int32_t* const p_end = p + (row[i + 1] - row[i]);
+    for (std::uint32_t old = row_offset_[i]; old < row_offset_[i + 1]; ++old) {
+      const std::int32_t j = contacts_[old].j;
+      while (p < p_end && *p < j) ++p;
+      if (p < p_end && *p == j) {
+        if (kept != old) contacts_[kept] = contacts_[old];
+        ++kept;
+      } else if (contacts_[old].state.touching) {
+        ++dropped_with_load;
       }
-      Contact& k = fresh[c];
-      k.i = static_cast<std::int32_t>(i);
-      k.j = j;
-      if (old < old_end && contacts_[old].j == j) {
-        k.state = contacts_[old++].state;
-      } else {
-        k.state = ContactState{};
-      }
-      partner_[c] = static_cast<std::uint32_t>(j);
-      owner_[c] = static_cast<std::uint32_t>(i);
-      touching_[c] = k.state.touching ? 1 : 0;
-      ++c;
-    }
-    for (; old < old_end; ++old) {
-      if (contacts_[old].state.touching) ++dropped_with_load;
     }
   }
-  std::swap(contacts_, spare_contacts_);
+  contacts_.resize(kept);
+  resize_per_pair(contacts_, pairs);
+  std::size_t carried = kept;  // the moved-down records not yet placed: [0, carried)
+  for (std::size_t i = n; i-- > 0;) {
+    const std::int32_t* p = partners_of(i);
+    for (std::size_t c = row[i + 1]; c-- > row[i];) {
+      const std::int32_t j = p[c - row[i]];
+      if (carried > 0 && contacts_[carried - 1].i == static_cast<std::int32_t>(i) &&
+          contacts_[carried - 1].j == j) {
+        --carried;
+        if (c != carried) contacts_[c] = contacts_[carried];
+      } else {
+        contacts_[c] = Contact{static_cast<std::int32_t>(i), j, ContactState{}};
+      }
+    }
+  }
   row_offset_ = std::move(row);
+  index_pairs();
   x_at_build_ = particles.x;
   index_b_side(n);
   ++builds_;
   return dropped_with_load;
 }
 
+std::size_t contact_list_capacity(std::size_t pairs) {
+  return pairs + pairs / 32 + 64;
+}
+
 void NeighborList::index_rows(std::size_t n_particles) {
   row_offset_.assign(n_particles + 1, 0);
   for (const auto& c : contacts_) ++row_offset_[c.i + 1];
   for (std::size_t p = 0; p < n_particles; ++p) row_offset_[p + 1] += row_offset_[p];
-  partner_.resize(contacts_.size());
-  owner_.resize(contacts_.size());
-  touching_.resize(contacts_.size());
-  for (std::size_t c = 0; c < contacts_.size(); ++c) {
+  index_pairs();
+}
+
+void NeighborList::index_pairs() {
+  const auto pairs = static_cast<std::int64_t>(contacts_.size());
+  resize_per_pair(partner_, contacts_.size());
+  resize_per_pair(owner_, contacts_.size());
+  resize_per_pair(touching_, contacts_.size());
+#pragma omp parallel for schedule(static) if (pairs > kParallelMin)
+  for (std::int64_t c = 0; c < pairs; ++c) {
     partner_[c] = static_cast<std::uint32_t>(contacts_[c].j);
     owner_[c] = static_cast<std::uint32_t>(contacts_[c].i);
     touching_[c] = contacts_[c].state.touching ? 1 : 0;
@@ -259,7 +277,7 @@ void NeighborList::index_b_side(std::size_t n_particles) {
   b_offset_.assign(n_particles + 1, 0);
   for (const std::uint32_t j : partner_) ++b_offset_[j + 1];
   for (std::size_t p = 0; p < n_particles; ++p) b_offset_[p + 1] += b_offset_[p];
-  b_contacts_.resize(b_offset_.back());
+  resize_per_pair(b_contacts_, b_offset_.back());
   std::vector<std::uint32_t> fill(b_offset_.begin(), b_offset_.end() - 1);
   for (std::uint32_t c = 0; c < partner_.size(); ++c) b_contacts_[fill[partner_[c]]++] = c;
 }

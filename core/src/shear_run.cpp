@@ -343,7 +343,7 @@ class ShearDriver {
 void write_checkpoint_file(const std::string& path, const System& sys, const ShearDriver& drv) {
   std::map<std::string, std::vector<double>> arrays = drv.series().to_arrays();
   arrays["driver"] = drv.driver().to_array();
-  write_checkpoint(path, sys.export_state(),
+  write_checkpoint(path, sys.state_view(),
                    {{"format", "gransweep-shear-checkpoint"}, {"step", drv.driver().step}}, arrays);
 }
 

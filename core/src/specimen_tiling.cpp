@@ -134,7 +134,7 @@ std::vector<Contact> tiled_contacts(const std::vector<Contact>& contacts,
   for (const Copy& c : copies) ordered[fill[static_cast<std::size_t>(c.i)]++] = c;
   copies = {};
   std::vector<Contact> out;
-  out.reserve(ordered.size());
+  out.reserve(contact_list_capacity(ordered.size()));
   for (std::size_t p = 0; p + 1 < row.size(); ++p) {
     const auto first = ordered.begin() + static_cast<std::ptrdiff_t>(row[p]);
     const auto last = ordered.begin() + static_cast<std::ptrdiff_t>(row[p + 1]);

@@ -31,6 +31,9 @@ static_assert(sizeof(SystemState) == sizeof(Box) + sizeof(Particles) +
                                          3 * sizeof(std::vector<double>) + sizeof(EnergyLedger) +
                                          2 * sizeof(std::uint64_t),
               "update write_system_state / read_system_state");
+// SystemStateView (what is written) holds the same parts as SystemState (what is read).
+static_assert(sizeof(SystemStateView) == 6 * sizeof(void*) + 2 * sizeof(std::uint64_t),
+              "update SystemStateView with SystemState");
 
 // ---- the ledger ----------------------------------------------------------------------
 
@@ -91,7 +94,7 @@ EnergyLedger read_ledger(const H5::Group& g) {
 
 // ---- SystemState ---------------------------------------------------------------------
 
-void write_system_state(H5::Group& g, const SystemState& s) {
+void write_system_state(H5::Group& g, const SystemStateView& s) {
   const Particles& p = s.particles;
   const std::size_t n = p.size();
   const bool consistent = p.v.size() == n && p.w.size() == n && p.f.size() == n &&
@@ -127,17 +130,17 @@ void write_system_state(H5::Group& g, const SystemState& s) {
 
   // Contacts as parallel arrays, one dataset per history entry by its name
   // (GRANSWEEP_CONTACT_HISTORY): Contact has padding, so it is not written as raw bytes.
+  // Each column is gathered just before it is written and freed after, so writing
+  // needs one column more than the list itself (at most 24 bytes per contact).
   const std::size_t nc = s.contacts.size();
-  std::vector<std::int32_t> ci(nc), cj(nc);
-  std::vector<std::uint8_t> touching(nc);
-  for (std::size_t k = 0; k < nc; ++k) {
-    ci[k] = s.contacts[k].i;
-    cj[k] = s.contacts[k].j;
-    touching[k] = s.contacts[k].state.touching ? 1 : 0;
-  }
   H5::Group cg = create_group(g, "contacts");
-  write_vector(cg, "i", ci);
-  write_vector(cg, "j", cj);
+  const auto write_column = [&](const char* name, auto value_of) {
+    std::vector<decltype(value_of(s.contacts[0]))> column(nc);
+    for (std::size_t k = 0; k < nc; ++k) column[k] = value_of(s.contacts[k]);
+    write_vector(cg, name, column);
+  };
+  write_column("i", [](const Contact& c) { return c.i; });
+  write_column("j", [](const Contact& c) { return c.j; });
   const auto write_entry = [&](const char* name, auto member) {
     using Value = std::decay_t<decltype(ContactState{}.*member)>;
     std::vector<Value> column(nc);
@@ -151,7 +154,9 @@ void write_system_state(H5::Group& g, const SystemState& s) {
 #define GRANSWEEP_WRITE_ENTRY(kind, name) write_entry(#name, &ContactState::name);
   GRANSWEEP_CONTACT_HISTORY(GRANSWEEP_WRITE_ENTRY)
 #undef GRANSWEEP_WRITE_ENTRY
-  write_vector(cg, "touching", touching);
+  write_column("touching", [](const Contact& c) {
+    return static_cast<std::uint8_t>(c.state.touching ? 1 : 0);
+  });
 
   H5::Group lg = create_group(g, "ledger");
   write_ledger(lg, s.ledger);
@@ -214,6 +219,7 @@ SystemState read_system_state(const H5::Group& g) {
   const auto nc = static_cast<long long>(ci.size());
   const std::vector<std::int32_t> cj = read_array<std::int32_t>(cg, "j", 0, nc);
   const std::vector<std::uint8_t> touching = read_array<std::uint8_t>(cg, "touching", 0, nc);
+  s.contacts.reserve(contact_list_capacity(ci.size()));
   s.contacts.resize(ci.size());
   for (std::size_t k = 0; k < ci.size(); ++k) {
     // Indices out of range would make the kernel read out of bounds: refuse them here.
@@ -291,7 +297,7 @@ std::string exact_json_text(const json& meta, const std::string& what) {
 // ---- the file root -------------------------------------------------------------------
 
 // The /system + /meta part shared by checkpoints and specimens.
-void write_state_and_meta(const H5::Group& root, const std::string& kind, const SystemState& s,
+void write_state_and_meta(const H5::Group& root, const std::string& kind, const SystemStateView& s,
                           const std::string& meta_text) {
   write_attr_string(root, "kind", kind);
   write_attr(root, "format_version", &kFormatVersion);
@@ -309,7 +315,7 @@ void check_kind(const H5::Group& root, const std::string& kind) {
 
 // ---- checkpoints and specimens -------------------------------------------------------
 
-void write_checkpoint(const std::string& path, const SystemState& s, const json& meta,
+void write_checkpoint(const std::string& path, const SystemStateView& s, const json& meta,
                       const std::map<std::string, std::vector<double>>& arrays) {
   const std::string meta_text = exact_json_text(meta, "checkpoint " + path);
   for (const auto& [name, values] : arrays) check_name(name, "checkpoint " + path);
@@ -338,7 +344,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   });
 }
 
-void write_specimen(const std::string& path, const SystemState& s, const json& meta) {
+void write_specimen(const std::string& path, const SystemStateView& s, const json& meta) {
   const std::string meta_text = exact_json_text(meta, "specimen " + path);
   write_h5_atomically(path, "specimen", [&](H5::H5File& f) {
     write_state_and_meta(f.openGroup("/"), "specimen", s, meta_text);

@@ -72,14 +72,18 @@ System::System(SystemState state, const ContactParams& contact, const SystemConf
 }
 
 SystemState System::export_state() const {
-  return SystemState{box_,
-                     particles_,
-                     group_,
-                     neighbors_.contacts(),
-                     neighbors_.x_at_build(),
-                     neighbors_.builds(),
-                     ledger_,
-                     step_};
+  return copy_of(state_view());
+}
+
+SystemStateView System::state_view() const {
+  return SystemStateView{box_,
+                         particles_,
+                         group_,
+                         neighbors_.contacts(),
+                         neighbors_.x_at_build(),
+                         neighbors_.builds(),
+                         ledger_,
+                         step_};
 }
 
 void System::set_virial_tracking(bool on) {

@@ -226,7 +226,7 @@ void System::compute_contacts(double spring_dt) {
   auto& contacts = neighbors_.contacts();
   const auto& row = neighbors_.row_offset();
   const auto n = static_cast<std::int64_t>(particles_.size());
-  b_loads_.resize(1 + contacts.size());
+  resize_per_pair(b_loads_, 1 + contacts.size());
   b_loads_[0] = {Vec3::Zero(), Vec3::Zero()};
   const std::int64_t n_chunks = chunk_count(n);
   chunks_.assign(n_chunks, ChunkSums{});

@@ -37,13 +37,28 @@ struct alignas(64) Contact {
 };
 static_assert(sizeof(Contact) == 128, "a contact record is two cache lines");
 
+// The capacity a list of `pairs` contacts is given when it is (re)allocated: a few
+// percent to spare, since a rebuild rewrites the list in place and can grow it only
+// within its capacity without a second copy. Whoever builds a long list reserves this.
+std::size_t contact_list_capacity(std::size_t pairs);
+
+// Sizes an array of one entry per listed pair (or one more) to n: past its capacity it is
+// reallocated to contact_list_capacity(n), not to the doubling of std::vector's growth.
+template <class Array>
+void resize_per_pair(Array& a, std::size_t n) {
+  if (n > a.capacity()) a.reserve(contact_list_capacity(n));
+  a.resize(n);
+}
+
 class NeighborList {
  public:
   explicit NeighborList(double skin_length) : skin_(skin_length) {}
 
   bool needs_rebuild(const Box& box, const Particles& particles) const;
 
-  // Rebuilds the pair list, keeping the state of pairs that stay listed. Returns the
+  // Rebuilds the pair list in place, keeping the state of pairs that stay listed. Peak
+  // memory: the list, its growth, and 4 bytes per listed pair for the partners (the
+  // list is reallocated only when it outgrows contact_list_capacity). Returns the
   // stored energy-carrying contacts that had to be dropped (always 0 when the skin rule
   // holds; a non-zero count is a bug the caller reports). With `group`, pairs of two
   // non-free (platen) particles are not listed: they move rigidly together.
@@ -78,16 +93,19 @@ class NeighborList {
   std::size_t builds() const { return builds_; }
 
  private:
-  // row_offset_, partner_, owner_ and touching_ from contacts_ (after a restore).
+  // row_offset_, then index_pairs(), from contacts_ (after a restore).
   void index_rows(std::size_t n_particles);
+  // partner_, owner_ and touching_ from contacts_.
+  void index_pairs();
   // b_offset_ and b_contacts_ from partner_.
   void index_b_side(std::size_t n_particles);
 
   double skin_;
   std::vector<Contact> contacts_;
-  // Kept for the next rebuild: the list before the last one, and the partner lists.
-  std::vector<Contact> spare_contacts_;
-  std::vector<std::vector<std::int32_t>> partners_scratch_;
+  // The partners found by the last rebuild, per chunk of kRebuildChunk particles (each
+  // chunk's lists end to end); kept so that later rebuilds allocate nothing.
+  static constexpr std::size_t kRebuildChunk = 256;
+  std::vector<std::vector<std::int32_t>> chunk_partners_;
   std::vector<Vec3> x_at_build_;
   std::vector<std::uint32_t> row_offset_;
   std::vector<std::uint32_t> b_offset_;

@@ -45,7 +45,7 @@ struct Checkpoint {
 
 // meta must hold only finite numbers (JSON has no NaN or infinity); every double in it
 // is checked to read back bit-exactly before anything is written.
-void write_checkpoint(const std::string& path, const SystemState& s, const nlohmann::json& meta,
+void write_checkpoint(const std::string& path, const SystemStateView& s, const nlohmann::json& meta,
                       const std::map<std::string, std::vector<double>>& arrays);
 Checkpoint read_checkpoint(const std::string& path);
 
@@ -54,7 +54,7 @@ struct Specimen {
   nlohmann::json meta;
 };
 
-void write_specimen(const std::string& path, const SystemState& s, const nlohmann::json& meta);
+void write_specimen(const std::string& path, const SystemStateView& s, const nlohmann::json& meta);
 Specimen read_specimen(const std::string& path);
 
 }  // namespace gransweep

@@ -63,6 +63,8 @@ class System {
   System(SystemState state, const ContactParams& contact, const SystemConfig& config);
 
   SystemState export_state() const;
+  // The same state by reference, valid until the System next changes (checkpoints).
+  SystemStateView state_view() const;
 
   // One velocity-Verlet step. Throws NumericalFailure naming step, particle and cause.
   void step();
