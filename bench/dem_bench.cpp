@@ -1,12 +1,14 @@
 // dem-bench: whole-run benchmark of the kernel on a sheared specimen.
 //
 //   dem-bench [--scene FILE] [--threads N] [--steps K] [--repeats R] [--effects]
-//             [--tile NX,NZ] [--export-lammps FILE]
+//             [--tile NX,NZ [--spatial-order]] [--export-lammps FILE]
 //
 // Prepares the scene's specimen once (cached under the build tree), then shears it for K
 // timed steps, R times, and reports the median. --tile shears NX x NZ copies of it side
 // by side in x and z (specimen_tiling.hpp) instead, e.g. 8,8 for 1.12e6 spheres of the
-// paper base case. --effects also times the scene with each
+// paper base case; --spatial-order then numbers the copies along one Morton curve through
+// the whole box (spatial_order.hpp), as a specimen prepared at that size would be, instead
+// of tile by tile. --effects also times the scene with each
 // effect switched off, interleaved with the full scene, and prints each effect's cost.
 // --export-lammps writes the specimen as a LAMMPS data file instead of timing anything
 // (lammps_data.hpp), and the JSON line then holds what LAMMPS needs to run it the same way
@@ -31,6 +33,7 @@
 #include "gransweep/contact_models/registry.hpp"
 #include "gransweep/errors.hpp"
 #include "gransweep/exit_codes.hpp"
+#include "gransweep/spatial_order.hpp"
 #include "gransweep/specimen_tiling.hpp"
 #include "gransweep/state_file.hpp"
 #include "gransweep/summary.hpp"
@@ -178,6 +181,7 @@ int main(int argc, char** argv) {
   std::string scene_file = found.scene_file;
   std::string cache_dir = found.cache_dir;
   int threads = 1, repeats = 3;
+  bool spatial = false;
   std::uint64_t steps = 1000, warmup = 100;
   bool effects = false, phases = false;
   std::vector<int> tile{1, 1};
@@ -194,6 +198,10 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->expected(2)
       ->check(CLI::Range(1, 1024));
+  app.add_flag("--spatial-order", spatial,
+               "with --tile: number the tiled particles along one Morton curve through the "
+               "whole box (default: tile by tile)")
+      ->needs("--tile");
   app.add_option("--export-lammps", export_lammps,
                  "write the specimen as a LAMMPS data file and exit (no timing)");
   app.set_version_flag("--version", version_line("dem-bench"));
@@ -243,6 +251,15 @@ int main(int argc, char** argv) {
       if (tiles == TileCounts{1, 1, 1}) return s;
       const auto t0 = std::chrono::steady_clock::now();
       SystemState tiled = tile_specimen(s, tiles);
+      if (spatial) {
+        // One Morton curve through the whole tiled box, as a specimen prepared at that
+        // size would be numbered (tile-major copies are each in their own order).
+        const auto& x = tiled.particles.x;
+        Vec3 lo = x.empty() ? Vec3::Zero() : x[0];
+        for (const Vec3& xp : x) lo = lo.cwiseMin(xp);
+        const double r_max = *std::max_element(tiled.particles.r.begin(), tiled.particles.r.end());
+        tiled = renumbered(tiled, spatial_order(x, 2 * r_max, lo));
+      }
       tile_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       return tiled;
     };
@@ -296,6 +313,7 @@ int main(int argc, char** argv) {
                           {"prepare_seconds", specimen.prepare_seconds},
                           {"specimen_load_seconds", specimen.load_seconds},
                           {"tile", {tiles[0], tiles[2]}},
+                          {"spatial_order", spatial},
                           {"base_particles", base_particles},
                           {"tile_seconds", tile_seconds}};
     nlohmann::json all = nlohmann::json::array(), all_cpu = nlohmann::json::array();

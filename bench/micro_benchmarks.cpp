@@ -10,6 +10,16 @@
 //   JsonParse/<parser>       a free scene of N particles parsed by nlohmann::json::parse
 //                            and by parse_json_input (the strict input parser): what its
 //                            checks cost (bytes/s)
+//   CoreClock                a chain of dependent integer adds, one per cycle on any
+//                            x86-64 core: adds/s is the clock the core runs at, which
+//                            this VM does not report (it gives the nominal 2.1 GHz); it
+//                            turns callgrind's instruction counts into instructions per
+//                            cycle (docs/performance.md, "What limits it")
+//   MemoryLatency/<KiB>      one dependent load after another through a random cycle
+//                            over a working set of that size: ns per load shows where
+//                            the caches end on this machine
+//   StreamRead/<MiB>         a sum over an array of doubles: the read bandwidth one core
+//                            gets (bytes/s) from the caches or from memory
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -153,6 +163,57 @@ Particles dense_random(std::size_t n, Box& box) {
   return p;
 }
 
+void CoreClock(benchmark::State& state) {
+  constexpr int kAdds = 10000;
+  std::uint64_t x = 0;
+  for (auto _ : state) {
+    // Each add waits for the one before: the chain runs at one add per cycle, and the
+    // loop counter beside it takes none of the chain's time.
+    for (int k = 0; k < kAdds; ++k) asm volatile("add $1, %0" : "+r"(x));
+  }
+  benchmark::DoNotOptimize(x);
+  state.counters["adds_per_second"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kAdds, benchmark::Counter::kIsRate);
+}
+
+void MemoryLatency(benchmark::State& state) {
+  // One 64-byte line per entry, linked in one random cycle (Sattolo's shuffle), so
+  // neither the prefetcher nor a second load in flight can help.
+  const std::size_t lines = static_cast<std::size_t>(state.range(0)) * 1024 / 64;
+  std::vector<std::size_t> order(lines);
+  for (std::size_t k = 0; k < lines; ++k) order[k] = k;
+  std::mt19937_64 rng(9);
+  for (std::size_t k = lines - 1; k > 0; --k)
+    std::swap(order[k], order[std::uniform_int_distribution<std::size_t>(0, k - 1)(rng)]);
+  struct alignas(64) Line {
+    std::size_t next;
+  };
+  std::vector<Line> ring(lines);
+  for (std::size_t k = 0; k < lines; ++k) ring[order[k]].next = order[(k + 1) % lines];
+  constexpr std::size_t kLoads = 1 << 20;
+  std::size_t at = 0;
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < kLoads; ++k) at = ring[at].next;
+    benchmark::DoNotOptimize(at);
+  }
+  state.counters["ns_per_load"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kLoads,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void StreamRead(benchmark::State& state) {
+  const std::size_t n = static_cast<std::size_t>(state.range(0)) * (1 << 20) / sizeof(double);
+  std::vector<double> a(n / 16 * 16, 1.0);
+  for (auto _ : state) {
+    // Sixteen independent sums (four AVX2 registers), so the adds keep up with memory.
+    double sum[16] = {};
+    for (std::size_t k = 0; k + 16 <= n; k += 16)
+      for (int l = 0; l < 16; ++l) sum[l] += a[k + l];
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * n * sizeof(double)));
+}
+
 void NeighborRebuild(benchmark::State& state) {
   Box box;
   const Particles p = dense_random(static_cast<std::size_t>(state.range(0)), box);
@@ -217,6 +278,14 @@ BENCHMARK(ContactLawBench<Effects<true, true, true, false>>)->Name("ContactLaw/n
 BENCHMARK(ContactLawBench<Effects<false, false, false, false>>)
     ->Name("ContactLaw/normal_and_coulomb_only");
 BENCHMARK(ReferenceLaw)->Name("ContactLaw/reference_never_had_effects");
+BENCHMARK(CoreClock);
+BENCHMARK(MemoryLatency)
+    ->RangeMultiplier(2)
+    ->Range(64, 1 << 20)
+    ->Arg(24 << 10)
+    ->Arg(48 << 10)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(StreamRead)->Arg(4)->Arg(16)->Arg(64)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(NeighborRebuild)->Arg(17500)->Unit(benchmark::kMillisecond);
 BENCHMARK(StepWithoutContacts)->Arg(17500)->Unit(benchmark::kMicrosecond);
 BENCHMARK(JsonParse<false>)->Name("JsonParse/nlohmann")->Arg(200000)->Unit(benchmark::kMillisecond);

@@ -40,6 +40,7 @@ add_library(gransweep_core
   src/snapshot_file.cpp
   src/specimen.cpp
   src/specimen_tiling.cpp
+  src/spatial_order.cpp
   src/shear_series.cpp
   src/shear_run.cpp
   src/continue_run.cpp

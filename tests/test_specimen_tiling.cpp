@@ -3,6 +3,7 @@
 // neighbour search of its own, which would find any pair the tiling put too close), the
 // same loads after a step (which needs every contact's history carried over, with A and B
 // exchanged where the copy reverses them), and the same stresses after a short shear.
+// renumbered: the tiled state on one Morton curve is again the same physical state.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include "gransweep/run_plan.hpp"
 #include "gransweep/scene.hpp"
 #include "gransweep/shear_run.hpp"
+#include "gransweep/spatial_order.hpp"
 #include "gransweep/specimen_tiling.hpp"
 #include "gransweep/state_file.hpp"
 #include "gransweep/system.hpp"
@@ -110,6 +112,52 @@ TEST(SpecimenTiling, SameOverlapsAndLoadsAsTheOriginal) {
     ASSERT_LT((four.particles().f[q] - one.particles().f[q % n]).norm(), 1e-9 * f_scale)
         << "particle " << q;
     ASSERT_LT((four.particles().t[q] - one.particles().t[q % n]).norm(), 1e-9 * t_scale)
+        << "particle " << q;
+  }
+}
+
+// The tiled state renumbered along one Morton curve through the whole box (dem-bench
+// --spatial-order): every array permuted, every contact on its particles' new numbers
+// (with A and B exchanged where the numbers reverse them), in list order; one step then
+// gives every particle the load it gets in the tile-major numbering.
+TEST(SpecimenTiling, RenumberedAlongOneCurveIsTheSameState) {
+  const Fixture f = quick_specimen();
+  const SystemState tiled = tile_specimen(f.original, kTiles);
+  const double r_max = *std::max_element(tiled.particles.r.begin(), tiled.particles.r.end());
+  const std::vector<std::uint32_t> order = spatial_order(tiled.particles.x, 2 * r_max);
+  const SystemState curve = renumbered(tiled, order);
+  const std::size_t n = tiled.particles.size();
+  ASSERT_EQ(curve.particles.size(), n);
+  ASSERT_EQ(curve.contacts.size(), tiled.contacts.size());
+  std::size_t moved = 0;
+  for (std::size_t q = 0; q < n; ++q) {
+    ASSERT_EQ(curve.particles.x[q], tiled.particles.x[order[q]]);
+    ASSERT_EQ(curve.particles.inv_inertia[q], tiled.particles.inv_inertia[order[q]]);
+    ASSERT_EQ(curve.group[q], tiled.group[order[q]]);
+    ASSERT_EQ(curve.x_at_build[q], tiled.x_at_build[order[q]]);
+    moved += order[q] != q;
+  }
+  EXPECT_GT(moved, n / 2);  // really another numbering
+  EXPECT_TRUE(std::is_sorted(curve.contacts.begin(), curve.contacts.end(),
+                             [](const Contact& a, const Contact& b) {
+                               return std::pair(a.i, a.j) < std::pair(b.i, b.j);
+                             }));
+  EXPECT_THROW(renumbered(tiled, std::vector<std::uint32_t>(n, 0)), std::invalid_argument);
+
+  System before(tiled, f.scene.contact, f.config);
+  System after(curve, f.scene.contact, f.config);
+  for (System* s : {&before, &after}) {
+    s->set_group_velocity(Group::kTopPlaten, Vec3(f.scene.loading.shear_velocity, 0, 0));
+    s->set_group_velocity(Group::kBottomPlaten, Vec3::Zero());
+    s->step();
+  }
+  double f_scale = 0, t_scale = 0;
+  for (const Vec3& force : before.particles().f) f_scale = std::max(f_scale, force.norm());
+  for (const Vec3& torque : before.particles().t) t_scale = std::max(t_scale, torque.norm());
+  for (std::size_t q = 0; q < n; ++q) {
+    ASSERT_LT((after.particles().f[q] - before.particles().f[order[q]]).norm(), 1e-9 * f_scale)
+        << "particle " << q;
+    ASSERT_LT((after.particles().t[q] - before.particles().t[order[q]]).norm(), 1e-9 * t_scale)
         << "particle " << q;
   }
 }

@@ -8,6 +8,7 @@
 #include "gransweep/contact_models/registry.hpp"
 #include "gransweep/errors.hpp"
 #include "gransweep/free_run.hpp"
+#include "gransweep/spatial_order.hpp"
 
 namespace gransweep {
 
@@ -23,49 +24,10 @@ Vec3 scaled_box_m(const SpecimenSpec& spec) {
 
 namespace {
 
-// Spreads the low 21 bits of v to every third bit (for a 63-bit Morton key).
-std::uint64_t spread_bits(std::uint64_t v) {
-  v &= 0x1fffff;
-  v = (v | v << 32) & 0x1f00000000ffffull;
-  v = (v | v << 16) & 0x1f0000ff0000ffull;
-  v = (v | v << 8) & 0x100f00f00f00f00full;
-  v = (v | v << 4) & 0x10c30c30c30c30c3ull;
-  v = (v | v << 2) & 0x1249249249249249ull;
-  return v;
-}
-
-// The particles renumbered along a Morton (Z-order) curve through cells of about one
-// large diameter, so that particles in contact are close in memory. In random order,
-// fetching the partner particle of a contact was the contact loop's largest cost.
+// The particles renumbered along a Morton curve through cells of about one large
+// diameter (spatial_order.hpp).
 Particles in_spatial_order(const Particles& p, double cell) {
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(p.size());
-  for (std::uint32_t q = 0; q < p.size(); ++q) {
-    std::uint64_t key = 0;
-    for (int k = 0; k < 3; ++k) {
-      const auto c = static_cast<std::uint64_t>(std::max(0.0, std::floor(p.x[q][k] / cell)));
-      key |= spread_bits(c) << k;
-    }
-    keyed[q] = {key, q};
-  }
-  std::sort(keyed.begin(), keyed.end());  // ties broken by index: deterministic
-  Particles out;
-  auto take = [&](auto member) {
-    auto& to = out.*member;
-    const auto& from = p.*member;
-    to.resize(from.size());
-    for (std::size_t q = 0; q < keyed.size(); ++q) to[q] = from[keyed[q].second];
-  };
-  take(&Particles::x);
-  take(&Particles::v);
-  take(&Particles::w);
-  take(&Particles::f);
-  take(&Particles::t);
-  take(&Particles::r);
-  take(&Particles::m);
-  take(&Particles::inv_m);
-  take(&Particles::inertia);
-  take(&Particles::inv_inertia);
-  return out;
+  return permuted(p, spatial_order(p.x, cell));
 }
 
 }  // namespace

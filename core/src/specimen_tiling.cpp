@@ -13,10 +13,6 @@
 namespace gransweep {
 namespace {
 
-// Every field of Particles is one vector per quantity, and all are tiled below: a new
-// field must be added there too.
-static_assert(sizeof(Particles) == 10 * sizeof(std::vector<double>),
-              "tile_specimen copies each field of Particles: add the new one");
 // The ledger's sums, all extensive: scaled below.
 static_assert(sizeof(EnergyLedger) == (11 + 3 * kModeCount) * sizeof(double),
               "tile_specimen scales each sum of EnergyLedger: add the new one");
@@ -66,7 +62,10 @@ Particles tiled_particles(const Particles& p, const std::vector<Vec3>& x, const 
                           const Box& tiled_box, const Tiling& tiling) {
   Particles out;
   const std::size_t tiles = tiling.tiles;
-  out.x.reserve(x.size() * tiles);
+  Particles::for_each_array(out, p,
+                            [&](auto& to, const auto& from) { to = repeated(from, tiles); });
+  // Positions: each copy shifted by whole box lengths.
+  out.x.clear();
   for (std::size_t t = 0; t < tiles; ++t) {
     const auto c = tiling.coords(t);
     const Vec3 shift(c[0] * box.size[0], c[1] * box.size[1], c[2] * box.size[2]);
@@ -76,22 +75,11 @@ Particles tiled_particles(const Particles& p, const std::vector<Vec3>& x, const 
       out.x.push_back(moved);
     }
   }
-  out.v = repeated(p.v, tiles);
-  out.w = repeated(p.w, tiles);
-  out.f = repeated(p.f, tiles);
-  out.t = repeated(p.t, tiles);
-  out.r = repeated(p.r, tiles);
-  out.m = repeated(p.m, tiles);
-  out.inv_m = repeated(p.inv_m, tiles);
-  out.inertia = repeated(p.inertia, tiles);
-  out.inv_inertia = repeated(p.inv_inertia, tiles);
   return out;
 }
 
 // Each contact once per tile: A's copy in that tile, B's copy in the tile its minimum
-// image lies in; in (i, j) order, as the neighbour list keeps them. Placed row by row (a
-// counting sort on i, then each row's few partners sorted), which for millions of
-// contacts takes a fraction of what sorting the records themselves would.
+// image lies in; in (i, j) order, as the neighbour list keeps them.
 std::vector<Contact> tiled_contacts(const std::vector<Contact>& contacts,
                                     const std::vector<Vec3>& x, const Box& box,
                                     const Tiling& tiling) {
@@ -105,12 +93,7 @@ std::vector<Contact> tiled_contacts(const std::vector<Contact>& contacts,
       image[c][k] =
           box.periodic[k] ? static_cast<int>(std::lround((nearest[k] - d[k]) / box.size[k])) : 0;
   }
-  struct Copy {
-    std::int32_t i, j;  // in the tiled numbering, i < j
-    std::uint32_t source;
-    bool exchanged;
-  };
-  std::vector<Copy> copies;
+  std::vector<ContactCopy> copies;
   copies.reserve(contacts.size() * tiling.tiles);
   for (std::size_t t = 0; t < tiling.tiles; ++t) {
     const auto at = tiling.coords(t);
@@ -123,28 +106,10 @@ std::vector<Contact> tiled_contacts(const std::vector<Contact>& contacts,
       const auto b = static_cast<std::int32_t>(tiling.index(partner_tile) * n +
                                                static_cast<std::size_t>(contacts[c].j));
       const auto source = static_cast<std::uint32_t>(c);
-      copies.push_back(a < b ? Copy{a, b, source, false} : Copy{b, a, source, true});
+      copies.push_back(a < b ? ContactCopy{a, b, source, false} : ContactCopy{b, a, source, true});
     }
   }
-  std::vector<std::size_t> row(n * tiling.tiles + 1, 0);
-  for (const Copy& c : copies) ++row[static_cast<std::size_t>(c.i) + 1];
-  for (std::size_t p = 1; p < row.size(); ++p) row[p] += row[p - 1];
-  std::vector<Copy> ordered(copies.size());
-  std::vector<std::size_t> fill(row.begin(), row.end() - 1);
-  for (const Copy& c : copies) ordered[fill[static_cast<std::size_t>(c.i)]++] = c;
-  copies = {};
-  std::vector<Contact> out;
-  out.reserve(contact_list_capacity(ordered.size()));
-  for (std::size_t p = 0; p + 1 < row.size(); ++p) {
-    const auto first = ordered.begin() + static_cast<std::ptrdiff_t>(row[p]);
-    const auto last = ordered.begin() + static_cast<std::ptrdiff_t>(row[p + 1]);
-    std::sort(first, last, [](const Copy& l, const Copy& r) { return l.j < r.j; });
-    for (auto c = first; c != last; ++c) {
-      const ContactState& state = contacts[c->source].state;
-      out.push_back(Contact{c->i, c->j, c->exchanged ? exchanged_a_b(state) : state});
-    }
-  }
-  return out;
+  return in_list_order(std::move(copies), n * tiling.tiles, contacts);
 }
 
 // Positions at the last build, each next to its particle's copy: the displacement since
@@ -184,6 +149,31 @@ ContactState exchanged_a_b(const ContactState& c) {
 #undef GRANSWEEP_EXCHANGE
 #undef GRANSWEEP_EXCHANGE_vector
 #undef GRANSWEEP_EXCHANGE_scalar
+  return out;
+}
+
+// Placed row by row (a counting sort on i, then each row's few partners sorted), which for
+// millions of contacts takes a fraction of what sorting the records themselves would.
+std::vector<Contact> in_list_order(std::vector<ContactCopy> copies, std::size_t particles,
+                                   const std::vector<Contact>& source) {
+  std::vector<std::size_t> row(particles + 1, 0);
+  for (const ContactCopy& c : copies) ++row[static_cast<std::size_t>(c.i) + 1];
+  for (std::size_t p = 1; p < row.size(); ++p) row[p] += row[p - 1];
+  std::vector<ContactCopy> ordered(copies.size());
+  std::vector<std::size_t> fill(row.begin(), row.end() - 1);
+  for (const ContactCopy& c : copies) ordered[fill[static_cast<std::size_t>(c.i)]++] = c;
+  copies = {};
+  std::vector<Contact> out;
+  out.reserve(contact_list_capacity(ordered.size()));
+  for (std::size_t p = 0; p + 1 < row.size(); ++p) {
+    const auto first = ordered.begin() + static_cast<std::ptrdiff_t>(row[p]);
+    const auto last = ordered.begin() + static_cast<std::ptrdiff_t>(row[p + 1]);
+    std::sort(first, last, [](const ContactCopy& l, const ContactCopy& r) { return l.j < r.j; });
+    for (auto c = first; c != last; ++c) {
+      const ContactState& state = source[c->source].state;
+      out.push_back(Contact{c->i, c->j, c->exchanged ? exchanged_a_b(state) : state});
+    }
+  }
   return out;
 }
 

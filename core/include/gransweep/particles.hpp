@@ -23,6 +23,22 @@ struct Particles {
 
   std::size_t size() const { return x.size(); }
 
+  // f(out.array, in.array) for every per-particle array, so that code transforming all of
+  // them (tiling, renumbering) names none by hand and cannot miss a new one.
+  template <class F>
+  static void for_each_array(Particles& out, const Particles& in, F&& f) {
+    f(out.x, in.x);
+    f(out.v, in.v);
+    f(out.w, in.w);
+    f(out.f, in.f);
+    f(out.t, in.t);
+    f(out.r, in.r);
+    f(out.m, in.m);
+    f(out.inv_m, in.inv_m);
+    f(out.inertia, in.inertia);
+    f(out.inv_inertia, in.inv_inertia);
+  }
+
   // inertia_scale multiplies the sphere's moment of inertia (rotational-inertia scaling).
   void add(const Vec3& pos, const Vec3& vel, const Vec3& omega, double radius, double density,
            double inertia_scale = 1.0) {
@@ -40,5 +56,7 @@ struct Particles {
     inv_inertia.push_back(1.0 / moment);
   }
 };
+static_assert(sizeof(Particles) == 10 * sizeof(std::vector<double>),
+              "a new per-particle array goes into Particles::for_each_array too");
 
 }  // namespace gransweep

@@ -35,4 +35,15 @@ SystemState tile_specimen(const SystemState& s, const TileCounts& counts);
 // the twisting moment, which is taken about the normal n: both flip).
 ContactState exchanged_a_b(const ContactState& c);
 
+// A contact of `source` under new particle numbers (i < j), exchanged where its A became
+// the larger number; in_list_order turns a list of them into the list order (sorted by
+// (i, j)), with each state copied from source and exchanged where marked.
+struct ContactCopy {
+  std::int32_t i, j;
+  std::uint32_t source;
+  bool exchanged;
+};
+std::vector<Contact> in_list_order(std::vector<ContactCopy> copies, std::size_t particles,
+                                   const std::vector<Contact>& source);
+
 }  // namespace gransweep
