@@ -289,8 +289,9 @@ PreparedSpecimen prepare_specimen(const SpecimenSpec& spec, const ContactParams&
   if (!c.met(prep)) throw not_settled("settling under the platen", prep, c);
   report(progress, "settle", 1.0, steps);
 
-  // Bring everything to rest: the shear phase starts from a static specimen.
-  SystemState state = sys.export_state();
+  // Bring everything to rest: the shear phase starts from a static specimen. The state
+  // is moved out of the System, not copied (a copy would double the contact memory).
+  SystemState state = std::move(sys).release_state();
   for (auto& v : state.particles.v) v.setZero();
   for (auto& w : state.particles.w) w.setZero();
   double solid = 0;

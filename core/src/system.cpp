@@ -75,6 +75,18 @@ SystemState System::export_state() const {
   return copy_of(state_view());
 }
 
+SystemState System::release_state() && {
+  const std::uint64_t builds = neighbors_.builds();
+  return SystemState{box_,
+                     std::move(particles_),
+                     std::move(group_),
+                     neighbors_.release_contacts(),
+                     neighbors_.release_x_at_build(),
+                     builds,
+                     ledger_,
+                     step_};
+}
+
 SystemStateView System::state_view() const {
   return SystemStateView{box_,
                          particles_,

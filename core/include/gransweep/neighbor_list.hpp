@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "gransweep/box.hpp"
@@ -69,6 +70,9 @@ class NeighborList {
   void restore(std::vector<Contact> contacts, std::vector<Vec3> x_at_build, std::size_t builds,
                std::size_t n_particles);
   const std::vector<Vec3>& x_at_build() const { return x_at_build_; }
+  // Hands the list and the build positions over (System::release_state), leaving them empty.
+  std::vector<Contact> release_contacts() { return std::exchange(contacts_, {}); }
+  std::vector<Vec3> release_x_at_build() { return std::exchange(x_at_build_, {}); }
 
   std::vector<Contact>& contacts() { return contacts_; }
   const std::vector<Contact>& contacts() const { return contacts_; }

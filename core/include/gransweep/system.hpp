@@ -65,6 +65,8 @@ class System {
   SystemState export_state() const;
   // The same state by reference, valid until the System next changes (checkpoints).
   SystemStateView state_view() const;
+  // The state moved out, with no copy (the end of a preparation); the System is spent.
+  SystemState release_state() &&;
 
   // One velocity-Verlet step. Throws NumericalFailure naming step, particle and cause.
   void step();
