@@ -483,6 +483,21 @@ Sweep load_sweep_text(const std::string& text, const std::string& spec_dir_text,
             seed = first + static_cast<std::uint64_t>(r);
             job_scene["specimen"]["seed"] = *seed;
           }
+          if (precision && seed && r == 0) {
+            // Repeats added at run time take the seeds after these, up to the point's
+            // max_repeats-th: that seed must be one the scene allows too (its schema).
+            Json last = job_scene;
+            const auto last_seed = first + static_cast<std::uint64_t>(precision->max_repeats - 1);
+            last["specimen"]["seed"] = last_seed;
+            for (const std::string& problem :
+                 validate_against_schema(last, schemas::kSceneSchema)) {
+              if (problem.rfind("/specimen/seed:", 0) != 0) continue;
+              errors.add("/precision/max_repeats: " + std::to_string(precision->max_repeats) +
+                         " repeats from seed " + std::to_string(first) + " reach seed " +
+                         std::to_string(last_seed) + ", which the scene does not allow (" +
+                         problem + ")");
+            }
+          }
         }
         try {
           Json params = Json::object();

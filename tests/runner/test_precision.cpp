@@ -145,6 +145,19 @@ TEST(PrecisionSpec, RulesAreCheckedBeforeAnythingIsStored) {
   Json capped = spec_with(ok);
   capped["max_jobs"] = 15;
   EXPECT_TRUE(any_starts_with(errors_of(capped), "/max_jobs: the spec expands to 20 jobs"));
+  // The seeds repeats may reach must be seeds the scene allows: max_repeats = 10 from
+  // 2^63 - 10 reaches 2^63 - 1, the largest; one more does not fit.
+  Json near_max = spec_with(
+      ok, Json::parse(
+              R"({"kind":"simple_shear","specimen":{"scale":0.03,"seed":9223372036854775798}})"));
+  EXPECT_EQ(rn::load_sweep_text(near_max.dump(), "/tmp").jobs.size(), 6u);
+  near_max["base"]["specimen"]["seed"] = 9223372036854775799ull;
+  const auto beyond = errors_of(near_max);
+  EXPECT_TRUE(any_starts_with(beyond,
+                              "/precision/max_repeats: 10 repeats from seed 9223372036854775799 "
+                              "reach seed 9223372036854775808, which the scene does not allow "
+                              "(/specimen/seed:"))
+      << (beyond.empty() ? "" : beyond[0]);
   // A specimen read from file has no seed to vary.
   const Json file_base =
       Json::parse(R"({"kind":"simple_shear","specimen":{"file":"/data/spec.h5"}})");
