@@ -10,6 +10,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <unordered_set>
 
@@ -446,6 +447,7 @@ Sweep load_sweep_text(const std::string& text, const std::string& spec_dir_text,
     std::optional<std::uint64_t> seed;
   };
   std::vector<Point> points;
+  std::set<std::uint64_t> last_seeds_checked;  // precision: the highest seeds checked
   const std::size_t zip_count = zip_length > 0 ? zip_length : 1;
   for (bool more = true; more && !errors.full();) {
     for (std::size_t z = 0; z < zip_count && !errors.full(); ++z) {
@@ -483,11 +485,13 @@ Sweep load_sweep_text(const std::string& text, const std::string& spec_dir_text,
             seed = first + static_cast<std::uint64_t>(r);
             job_scene["specimen"]["seed"] = *seed;
           }
-          if (precision && seed && r == 0) {
+          const auto last_seed =
+              first + static_cast<std::uint64_t>(precision ? precision->max_repeats - 1 : 0);
+          if (precision && seed && r == 0 && last_seeds_checked.insert(last_seed).second) {
             // Repeats added at run time take the seeds after these, up to the point's
-            // max_repeats-th: that seed must be one the scene allows too (its schema).
+            // max_repeats-th: that seed must be one the scene allows too (its schema; the
+            // seed's range does not depend on the rest of the scene, so once per seed).
             Json last = job_scene;
-            const auto last_seed = first + static_cast<std::uint64_t>(precision->max_repeats - 1);
             last["specimen"]["seed"] = last_seed;
             for (const std::string& problem :
                  validate_against_schema(last, schemas::kSceneSchema)) {

@@ -135,23 +135,19 @@ void write_system_state(H5::Group& g, const SystemStateView& s) {
   const std::size_t nc = s.contacts.size();
   H5::Group cg = create_group(g, "contacts");
   const auto write_column = [&](const char* name, auto value_of) {
-    std::vector<decltype(value_of(s.contacts[0]))> column(nc);
-    for (std::size_t k = 0; k < nc; ++k) column[k] = value_of(s.contacts[k]);
-    write_vector(cg, name, column);
-  };
-  write_column("i", [](const Contact& c) { return c.i; });
-  write_column("j", [](const Contact& c) { return c.j; });
-  const auto write_entry = [&](const char* name, auto member) {
-    using Value = std::decay_t<decltype(ContactState{}.*member)>;
+    using Value = std::decay_t<decltype(value_of(s.contacts[0]))>;
     std::vector<Value> column(nc);
-    for (std::size_t k = 0; k < nc; ++k) column[k] = s.contacts[k].state.*member;
+    for (std::size_t k = 0; k < nc; ++k) column[k] = value_of(s.contacts[k]);
     if constexpr (std::is_same_v<Value, Vec3>) {
       write_vec3s(cg, name, column);
     } else {
       write_vector(cg, name, column);
     }
   };
-#define GRANSWEEP_WRITE_ENTRY(kind, name) write_entry(#name, &ContactState::name);
+  write_column("i", [](const Contact& c) { return c.i; });
+  write_column("j", [](const Contact& c) { return c.j; });
+#define GRANSWEEP_WRITE_ENTRY(kind, name) \
+  write_column(#name, [](const Contact& c) { return c.state.name; });
   GRANSWEEP_CONTACT_HISTORY(GRANSWEEP_WRITE_ENTRY)
 #undef GRANSWEEP_WRITE_ENTRY
   write_column("touching", [](const Contact& c) {
